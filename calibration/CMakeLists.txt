@@ -1,0 +1,1 @@
+# calibration/: nothing is built here yet (see README.md in this folder).

@@ -1,0 +1,1 @@
+# drivers/: nothing is built here yet (see README.md in this folder).

@@ -1,0 +1,1 @@
+# firmware/: nothing is built here yet (see README.md in this folder).

@@ -1,0 +1,2 @@
+# pipeline/: pure computation on images and point clouds, one folder per stage.
+add_subdirectory(core)

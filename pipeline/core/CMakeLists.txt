@@ -1,0 +1,14 @@
+# rig_core: spherical geometry, colour, image and point-cloud I/O shared by every stage.
+add_library(rig_core
+  atomic_file.cpp
+  color.cpp
+  equirect.cpp
+  image_io.cpp
+  ply.cpp
+  point_cloud.cpp
+  rotate.cpp
+  stereo_geometry.cpp
+)
+target_link_libraries(rig_core PUBLIC
+  opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen OpenEXR::OpenEXR)
+target_include_directories(rig_core PUBLIC ${OpenCV_INCLUDE_DIRS})

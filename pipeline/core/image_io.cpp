@@ -1,0 +1,150 @@
+// Reading and writing images: OpenEXR float maps, 8-bit PNG.
+#include "pipeline/core/image_io.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/core/atomic_file.h"
+#include "pipeline/core/color.h"
+#include "pipeline/core/error.h"
+
+namespace rig {
+
+namespace {
+
+std::string extensionOf(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+const char* const kRgbNames[3] = {"R", "G", "B"};
+
+}  // namespace
+
+void writeExr(const std::string& path, const cv::Mat& image) {
+  if (image.empty() || image.depth() != CV_32F || (image.channels() != 1 && image.channels() != 3)) {
+    throw Error(path + ": only 1- or 3-channel float images can be written as EXR");
+  }
+  const cv::Mat src = image.isContinuous() ? image : image.clone();
+  const int channels = src.channels();
+  writeAtomically(path, [&](const std::string& tempPath) {
+    try {
+      Imf::Header header(src.cols, src.rows);
+      Imf::FrameBuffer frame;
+      char* base = const_cast<char*>(reinterpret_cast<const char*>(src.ptr<float>()));
+      const size_t xStride = sizeof(float) * channels;
+      const size_t yStride = xStride * src.cols;
+      for (int c = 0; c < channels; ++c) {
+        const char* name = channels == 1 ? "Y" : kRgbNames[c];
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+        frame.insert(name, Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride));
+      }
+      Imf::OutputFile file(tempPath.c_str(), header);
+      file.setFrameBuffer(frame);
+      file.writePixels(src.rows);
+    } catch (const std::exception& e) {
+      throw Error(path + ": cannot write EXR (" + e.what() + ")");
+    }
+  });
+}
+
+cv::Mat readExr(const std::string& path) {
+  requireReadableFile(path);
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i window = file.header().dataWindow();
+    const int width = window.max.x - window.min.x + 1;
+    const int height = window.max.y - window.min.y + 1;
+    const Imf::ChannelList& list = file.header().channels();
+    std::vector<std::string> names;
+    if (list.findChannel("R") && list.findChannel("G") && list.findChannel("B")) {
+      names = {"R", "G", "B"};
+    } else if (list.findChannel("Y")) {
+      names = {"Y"};
+    } else {
+      throw Error(path + ": EXR has neither a Y channel nor R, G, B channels");
+    }
+    const int channels = static_cast<int>(names.size());
+    cv::Mat image(height, width, CV_MAKETYPE(CV_32F, channels));
+    Imf::FrameBuffer frame;
+    const size_t xStride = sizeof(float) * channels;
+    const size_t yStride = xStride * width;
+    // OpenEXR addresses the buffer by absolute data-window coordinates.
+    char* origin = reinterpret_cast<char*>(image.ptr<float>()) -
+                   static_cast<ptrdiff_t>(window.min.x) * xStride -
+                   static_cast<ptrdiff_t>(window.min.y) * yStride;
+    for (int c = 0; c < channels; ++c) {
+      frame.insert(names[c], Imf::Slice(Imf::FLOAT, origin + c * sizeof(float), xStride, yStride));
+    }
+    file.setFrameBuffer(frame);
+    file.readPixels(window.min.y, window.max.y);
+    return image;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a readable EXR file (" + e.what() + ")");
+  }
+}
+
+void writePng(const std::string& path, const cv::Mat& image) {
+  if (image.empty() || image.depth() != CV_8U) {
+    throw Error(path + ": only 8-bit images can be written as PNG");
+  }
+  cv::Mat bgr;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+  } else if (image.channels() == 4) {
+    cv::cvtColor(image, bgr, cv::COLOR_RGBA2BGRA);
+  } else {
+    bgr = image;
+  }
+  writeAtomically(path, [&](const std::string& tempPath) {
+    bool ok = false;
+    try {
+      ok = cv::imwrite(tempPath, bgr);
+    } catch (const cv::Exception& e) {
+      throw Error(path + ": cannot write PNG (" + e.what() + ")");
+    }
+    if (!ok) throw Error(path + ": cannot write PNG");
+  });
+}
+
+cv::Mat readPng(const std::string& path, bool grey) {
+  requireReadableFile(path);
+  cv::Mat raw = cv::imread(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  if (raw.empty()) throw Error(path + ": not a readable image file");
+  if (grey) return raw;
+  cv::Mat rgb;
+  cv::cvtColor(raw, rgb, cv::COLOR_BGR2RGB);
+  return rgb;
+}
+
+cv::Mat readLinearRgb(const std::string& path) {
+  if (extensionOf(path) == ".exr") {
+    cv::Mat image = readExr(path);
+    if (image.channels() != 3) throw Error(path + ": expected an RGB EXR, found one channel");
+    return image;
+  }
+  return srgbToLinear(readPng(path));
+}
+
+void writeImage(const std::string& path, const cv::Mat& image) {
+  const std::string ext = extensionOf(path);
+  if (ext == ".exr") {
+    writeExr(path, image);
+  } else if (ext == ".png") {
+    writePng(path, image.depth() == CV_8U ? image : linearToSrgb8(image));
+  } else {
+    throw Error(path + ": unknown image extension (use .exr or .png)");
+  }
+}
+
+}  // namespace rig

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Sets up the dependencies, builds in build/ and runs the default test suite (ctest label "unit").
+# Usage: scripts/run-tests.sh [--sanitize]   (--sanitize: ASan+UBSan build in build-sanitize/)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup-debian.sh
+build=build
+flags=(-DRIG_WERROR=ON)
+if [ "${1:-}" = "--sanitize" ]; then
+  build=build-sanitize
+  flags+=(-DRIG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIG_BUILD_BENCHMARKS=OFF)
+fi
+cmake -S . -B "$build" -G Ninja "${flags[@]}" >/dev/null
+cmake --build "$build" -j "$(nproc)"
+ctest --test-dir "$build" -L unit --output-on-failure -j "$(nproc)" --timeout 600

@@ -1,0 +1,113 @@
+// Tests of EXR, PNG and PLY I/O, and of atomic writes.
+#include "pipeline/core/image_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "pipeline/core/atomic_file.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/ply.h"
+
+namespace rig {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ImageIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rig_io_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+bool bitEqual(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int r = 0; r < a.rows; ++r)
+    if (std::memcmp(a.ptr(r), b.ptr(r), a.cols * a.elemSize())) return false;
+  return true;
+}
+
+TEST_F(ImageIo, ExrRoundTripIsBitExact) {
+  for (int channels : {1, 3}) {
+    cv::Mat image(37, 74, CV_MAKETYPE(CV_32F, channels));
+    cv::randn(image, 0, 1000);
+    image.at<float>(0, 0) = 1e-30f;
+    image.at<float>(1, 0) = -0.f;
+    const std::string file = path("map" + std::to_string(channels) + ".exr");
+    writeExr(file, image);
+    const cv::Mat back = readExr(file);
+    EXPECT_TRUE(bitEqual(image, back)) << channels;
+  }
+}
+
+TEST_F(ImageIo, ExrKeepsRgbOrder) {
+  cv::Mat image(2, 4, CV_32FC3, cv::Scalar(1, 2, 3));
+  writeExr(path("rgb.exr"), image);
+  EXPECT_EQ(readExr(path("rgb.exr")).at<cv::Vec3f>(1, 1), cv::Vec3f(1, 2, 3));
+}
+
+TEST_F(ImageIo, PngRoundTripIsExactAndRgb) {
+  cv::Mat image(20, 40, CV_8UC3);
+  cv::randu(image, 0, 256);
+  image.at<cv::Vec3b>(0, 0) = cv::Vec3b(255, 0, 0);  // pure red in RGB order
+  writePng(path("a.png"), image);
+  const cv::Mat back = readPng(path("a.png"));
+  EXPECT_TRUE(bitEqual(image, back));
+  EXPECT_EQ(back.at<cv::Vec3b>(0, 0), cv::Vec3b(255, 0, 0));
+}
+
+TEST_F(ImageIo, MissingAndCorruptFilesNameTheFile) {
+  try {
+    readExr(path("nope.exr"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.exr"), std::string::npos);
+  }
+  std::ofstream(path("bad.exr")) << "not an exr";
+  EXPECT_THROW(readExr(path("bad.exr")), Error);
+  std::ofstream(path("bad.png")) << "not a png";
+  EXPECT_THROW(readPng(path("bad.png")), Error);
+}
+
+TEST_F(ImageIo, FailedWriteLeavesNothingBehind) {
+  EXPECT_THROW(writeAtomically(path("out.bin"),
+                               [](const std::string& temp) {
+                                 std::ofstream(temp) << "half";
+                                 throw Error("disk full");
+                               }),
+               Error);
+  EXPECT_TRUE(fs::is_empty(dir_));
+  EXPECT_THROW(writeExr(path("no/such/dir/x.exr"), cv::Mat(2, 4, CV_32F, cv::Scalar(1))), Error);
+}
+
+TEST_F(ImageIo, PlyHasHeaderAndBinaryVertices) {
+  PointCloud cloud;
+  cloud.points = {{1, 2, 3}, {-1, 0.5f, 4}};
+  cloud.colors = {{1, 0, 0}, {0, 0, 1}};
+  writePly(path("c.ply"), cloud);
+  std::ifstream in(path("c.ply"), std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t end = all.find("end_header\n");
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_NE(all.find("element vertex 2"), std::string::npos);
+  const std::string body = all.substr(end + 11);
+  ASSERT_EQ(body.size(), 30u);
+  float x[3];
+  std::memcpy(x, body.data() + 15, 12);
+  EXPECT_EQ(x[0], -1.f);
+  EXPECT_EQ(x[2], 4.f);
+  EXPECT_EQ(static_cast<uint8_t>(body[12]), 255);  // red of the first point
+  EXPECT_EQ(static_cast<uint8_t>(body[15 + 14]), 255);  // blue of the second
+}
+
+}  // namespace
+}  // namespace rig

@@ -1,0 +1,6 @@
+# The `rig` command line: one binary, one cmd_<name>.cpp per subcommand.
+add_executable(rig
+  main.cpp
+)
+target_link_libraries(rig PRIVATE rig_cli rig_core)
+install(TARGETS rig RUNTIME DESTINATION bin)
