@@ -36,3 +36,6 @@ if(RIG_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   rig_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev)
 endif()
+
+find_package(nlohmann_json 3.10 QUIET)
+rig_require(nlohmann_json_FOUND "nlohmann JSON" nlohmann-json3-dev)

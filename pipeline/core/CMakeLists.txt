@@ -4,6 +4,7 @@ add_library(rig_core
   color.cpp
   equirect.cpp
   image_io.cpp
+  normal_codec.cpp
   ply.cpp
   point_cloud.cpp
   rotate.cpp

@@ -19,8 +19,8 @@ void writeAtomically(const std::string& path,
   const fs::path target(path);
   // Keep the extension last: several writers (OpenCV, OpenEXR) choose the format by it.
   const std::string tempPath =
-      (target.parent_path() / ("." + target.stem().string() + ".tmp" +
-                               std::to_string(::getpid()) + target.extension().string()))
+      (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
+                               target.extension().string()))
           .string();
   try {
     write(tempPath);

@@ -13,10 +13,18 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-double Equirect::longitude(double u) const { return 2.0 * kPi * (u + 0.5) / width - kPi; }
-double Equirect::latitude(double v) const { return kPi * (v + 0.5) / height - kPi / 2.0; }
-double Equirect::column(double lon) const { return (lon + kPi) * width / (2.0 * kPi) - 0.5; }
-double Equirect::row(double lat) const { return (lat + kPi / 2.0) * height / kPi - 0.5; }
+double Equirect::longitude(double u) const {
+  return 2.0 * kPi * (u + 0.5) / width - kPi;
+}
+double Equirect::latitude(double v) const {
+  return kPi * (v + 0.5) / height - kPi / 2.0;
+}
+double Equirect::column(double lon) const {
+  return (lon + kPi) * width / (2.0 * kPi) - 0.5;
+}
+double Equirect::row(double lat) const {
+  return (lat + kPi / 2.0) * height / kPi - 0.5;
+}
 
 Eigen::Vector3d Equirect::direction(double u, double v) const {
   const double lon = longitude(u);
@@ -33,7 +41,9 @@ Eigen::Vector2d Equirect::pixel(const Eigen::Vector3d& d) const {
   return {u, row(lat)};
 }
 
-double Equirect::polarAngle(double v) const { return kPi / 2.0 - latitude(v); }
+double Equirect::polarAngle(double v) const {
+  return kPi / 2.0 - latitude(v);
+}
 
 double Equirect::texelSolidAngle(double v) const {
   const double dLon = 2.0 * kPi / width;
@@ -45,8 +55,8 @@ double Equirect::texelSolidAngle(double v) const {
 void requireEquirect(const cv::Mat& image, const char* what) {
   if (image.empty()) throw Error(std::string(what) + ": empty image");
   if (image.cols != 2 * image.rows) {
-    throw Error(std::string(what) + ": not an equirect image (" + std::to_string(image.cols) +
-                "x" + std::to_string(image.rows) + ", width must be twice the height)");
+    throw Error(std::string(what) + ": not an equirect image (" + std::to_string(image.cols) + "x" +
+                std::to_string(image.rows) + ", width must be twice the height)");
   }
 }
 

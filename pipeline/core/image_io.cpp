@@ -30,7 +30,8 @@ const char* const kRgbNames[3] = {"R", "G", "B"};
 }  // namespace
 
 void writeExr(const std::string& path, const cv::Mat& image) {
-  if (image.empty() || image.depth() != CV_32F || (image.channels() != 1 && image.channels() != 3)) {
+  if (image.empty() || image.depth() != CV_32F ||
+      (image.channels() != 1 && image.channels() != 3)) {
     throw Error(path + ": only 1- or 3-channel float images can be written as EXR");
   }
   const cv::Mat src = image.isContinuous() ? image : image.clone();

@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 class ImageIo : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("rig_io_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ =
+        fs::temp_directory_path() /
+        ("rig_io_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -105,7 +106,7 @@ TEST_F(ImageIo, PlyHasHeaderAndBinaryVertices) {
   std::memcpy(x, body.data() + 15, 12);
   EXPECT_EQ(x[0], -1.f);
   EXPECT_EQ(x[2], 4.f);
-  EXPECT_EQ(static_cast<uint8_t>(body[12]), 255);  // red of the first point
+  EXPECT_EQ(static_cast<uint8_t>(body[12]), 255);       // red of the first point
   EXPECT_EQ(static_cast<uint8_t>(body[15 + 14]), 255);  // blue of the second
 }
 

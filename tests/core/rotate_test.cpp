@@ -73,7 +73,8 @@ TEST(RotateEquirect, YawIsAColumnShift) {
   cv::Mat image(32, 64, CV_32F);
   cv::randu(image, 0, 1);
   // A yaw of 90 degrees is an exact shift by W/4 columns (nearest-neighbour keeps values).
-  const Eigen::Matrix3d yaw = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const cv::Mat shifted = rotateEquirect(image, yaw, cv::INTER_NEAREST);
   int shift = -1;
   for (int s = 0; s < 64 && shift < 0; ++s) {

@@ -12,7 +12,9 @@ namespace rig {
 namespace {
 
 // Polar angle of a direction measured from +y.
-double polar(const Eigen::Vector3d& d) { return std::acos(d.normalized().y()); }
+double polar(const Eigen::Vector3d& d) {
+  return std::acos(d.normalized().y());
+}
 
 // Midpoint triangulation of two rays c0 + s d0 and c1 + t d1 (least squares in s, t).
 Eigen::Vector3d triangulate(const Eigen::Vector3d& c0, const Eigen::Vector3d& d0,

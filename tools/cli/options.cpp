@@ -128,7 +128,8 @@ cv::Size Options::equirectSize(const std::string& name) const {
   const double height = std::min(a, b);
   const double width = std::max(a, b);
   if (height < 2 || width != 2 * height || height != std::floor(height) || height > 16384) {
-    throw UsageError("--" + name + ": '" + raw + "' is not an equirect size (W = 2H, e.g. 512x1024)");
+    throw UsageError("--" + name + ": '" + raw +
+                     "' is not an equirect size (W = 2H, e.g. 512x1024)");
   }
   return {static_cast<int>(width), static_cast<int>(height)};
 }

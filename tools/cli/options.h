@@ -38,9 +38,9 @@ class Options {
   bool has(const std::string& name) const;
   bool flagSet(const std::string& name) const { return has(name); }
   std::string text(const std::string& name) const;
-  double number(const std::string& name) const;          // finite
-  double positive(const std::string& name) const;        // finite and > 0
-  long integer(const std::string& name) const;           // whole number
+  double number(const std::string& name) const;            // finite
+  double positive(const std::string& name) const;          // finite and > 0
+  long integer(const std::string& name) const;             // whole number
   Eigen::Vector3d vector3(const std::string& name) const;  // "x,y,z"
   // "HxW" or "WxH" of an equirect size (W = 2H), returned as (width, height).
   cv::Size equirectSize(const std::string& name) const;

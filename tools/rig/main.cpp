@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
   }
   const std::string name = argv[1];
   const auto& commands = rig::cli::commandRegistry();
-  const auto command = std::find_if(commands.begin(), commands.end(),
-                                    [&](const auto& c) { return c.name == name; });
+  const auto command =
+      std::find_if(commands.begin(), commands.end(), [&](const auto& c) { return c.name == name; });
   if (command == commands.end()) {
     std::cerr << "rig: unknown command '" << name << "' (see rig --help)\n";
     return 2;

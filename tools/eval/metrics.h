@@ -1,0 +1,34 @@
+// The metrics of DESIGN.md ("Metrics"): the one implementation used by `rig eval` and tests.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace rig::eval {
+
+// "full" = every row; "mid" = rows 72-439 of 512, scaled for other heights (Equirect::midBegin).
+enum class Region { Full, Mid };
+
+struct DepthScores {
+  double absRel = 0;      // mean |d - d*| / d*, a missing prediction counts as d = 0 (error 1)
+  double rmse = 0;        // metres
+  double delta1 = 0;      // share with max(d/d*, d*/d) < 1.25
+  double validShare = 0;  // share of ground-truth pixels that have a prediction (d > 0)
+  long pixels = 0;        // ground-truth pixels evaluated
+};
+
+// pred, gt: CV_32F radial depth in metres, 0 (or non-finite) = none. Same size required.
+DepthScores depthScores(const cv::Mat& pred, const cv::Mat& gt, Region region);
+
+// pred, gt: CV_32FC3 normals; pixels where gt is (0,0,0) or non-finite are skipped; pred is
+// normalised first (a zero prediction counts as 90 degrees). Mean angle in degrees.
+double normalMaeDegrees(const cv::Mat& pred, const cv::Mat& gt, Region region);
+
+// pred, gt: CV_8UC3 sRGB PNG values (or CV_32FC3 in [0,1]); s = sum(p g)/sum(p^2) over the
+// region's pixels and channels, then mean((s p - g)^2).
+double reflectanceSmse(const cv::Mat& pred, const cv::Mat& gt, Region region);
+
+// pred, gt: CV_32FC3 linear HDR maps of one size; pred scaled by least squares to gt, both
+// tone-mapped by clip((x/m)^(1/2.2), 0, 1), m = 99th percentile of gt luminance; PSNR in dB.
+double illuminationPsnr(const cv::Mat& pred, const cv::Mat& gt);
+
+}  // namespace rig::eval
