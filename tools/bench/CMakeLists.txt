@@ -1,0 +1,12 @@
+# Google Benchmark programs (not run by ctest): build with `ninja benchmarks`, run each binary.
+add_custom_target(benchmarks)
+function(rig_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE
+    RIG_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
+  add_dependencies(benchmarks ${name})
+endfunction()
+
+# One line per benchmark program:
