@@ -1,5 +1,6 @@
 # tools/: the `rig` command line and the libraries behind its subcommands, and benchmarks.
 add_subdirectory(cli)
+add_subdirectory(eval)
 add_subdirectory(rig)
 if(RIG_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -29,6 +29,15 @@ double reflectanceSmse(const cv::Mat& pred, const cv::Mat& gt, Region region);
 
 // pred, gt: CV_32FC3 linear HDR maps of one size; pred scaled by least squares to gt, both
 // tone-mapped by clip((x/m)^(1/2.2), 0, 1), m = 99th percentile of gt luminance; PSNR in dB.
+// A perfect match (MSE <= kPsnrFloorMse) scores kPsnrCapDb instead of infinity, so the number
+// stays printable and valid JSON. Throws rig::Error for non-finite input or a black gt.
 double illuminationPsnr(const cv::Mat& pred, const cv::Mat& gt);
+
+inline constexpr double kPsnrCapDb = 100.0;
+inline constexpr double kPsnrFloorMse = 1e-10;  // 10 log10(1 / 1e-10) = 100 dB
+
+// The `fraction` quantile (0.99 = 99th percentile) of luminance 0.2126 R + 0.7152 G + 0.0722 B
+// of a CV_32FC3 image, interpolating linearly between the two nearest ranks (as numpy does).
+double luminancePercentile(const cv::Mat& rgb, double fraction);
 
 }  // namespace rig::eval

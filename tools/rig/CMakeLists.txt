@@ -1,6 +1,8 @@
 # The `rig` command line: one binary, one cmd_<name>.cpp per subcommand.
 add_executable(rig
+  cmd_eval.cpp
   main.cpp
 )
 target_link_libraries(rig PRIVATE rig_cli rig_core)
 install(TARGETS rig RUNTIME DESTINATION bin)
+target_link_libraries(rig PRIVATE rig_eval)

@@ -1,0 +1,172 @@
+// Finding the prediction / ground-truth file pairs `rig eval` scores, in the known folder layouts.
+#include "tools/eval/layout.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <regex>
+
+#include "pipeline/core/atomic_file.h"
+#include "pipeline/core/error.h"
+
+namespace rig::eval {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void requireDirectory(const std::string& dir, const char* option) {
+  if (dir.empty()) return;
+  std::error_code error;
+  if (!fs::is_directory(dir, error)) {
+    throw Error(dir + ": not a directory (given as " + option + ")");
+  }
+}
+
+std::string joined(const std::string& dir, const std::string& name) {
+  return (fs::path(dir) / name).string();
+}
+
+struct Search {
+  std::string found;   // empty when nothing matched
+  std::string looked;  // what was tried, for the "missing" line
+};
+
+// The explicit file if given (it must exist), else the first candidate present in `dir`.
+Search find(const std::string& explicitFile, const std::string& dir,
+            const std::vector<std::string>& candidates) {
+  if (!explicitFile.empty()) {
+    requireReadableFile(explicitFile);
+    return {explicitFile, explicitFile};
+  }
+  Search search;
+  if (dir.empty()) {
+    search.looked = "no directory given";
+    return search;
+  }
+  for (const std::string& name : candidates) {
+    const std::string path = joined(dir, name);
+    if (search.looked.empty()) {
+      search.looked = path;
+    } else {
+      search.looked += ", " + path;
+    }
+    std::error_code error;
+    if (search.found.empty() && fs::is_regular_file(path, error)) search.found = path;
+  }
+  return search;
+}
+
+// Pairs one quantity, or records why it could not be paired.
+std::optional<FilePair> pair(const std::string& quantity, const Search& pred, const Search& gt,
+                             std::vector<std::string>& missing) {
+  if (!pred.found.empty() && !gt.found.empty()) return FilePair{pred.found, gt.found};
+  if (pred.found.empty() && gt.found.empty()) {
+    missing.push_back(quantity + ": neither prediction nor ground truth found");
+  } else if (pred.found.empty()) {
+    missing.push_back(quantity + ": no prediction (looked for " + pred.looked + ")");
+  } else {
+    missing.push_back(quantity + ": no ground truth (looked for " + gt.looked + ")");
+  }
+  return std::nullopt;
+}
+
+// Files named <prefix><index>.exr in `dir`, by index.
+std::map<long, std::string> indexedExrFiles(const std::string& dir, const std::string& prefix) {
+  std::map<long, std::string> files;
+  if (dir.empty()) return files;
+  const std::regex pattern(prefix + "([0-9]{1,9})\\.exr");
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    std::smatch match;
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && std::regex_match(name, match, pattern)) {
+      files[std::stol(match[1].str())] = entry.path().string();
+    }
+  }
+  return files;
+}
+
+void discoverReflectance(const EvalSources& sources, const Search& gt, EvalFiles& files) {
+  if (!sources.reflectance.empty()) {
+    if (auto found = pair("reflectance", find(sources.reflectance, "", {}), gt, files.missing)) {
+      files.reflectance.push_back({"given", *found});
+    }
+    return;
+  }
+  // Ours first, then the paper's names; one file per variant.
+  const Search refined =
+      find("", sources.predDir, {"reflectance_refined.png", "output_albedo_refined.png"});
+  const Search coarse = find("", sources.predDir, {"reflectance.png", "output_albedo_coarse.png"});
+  if (refined.found.empty() && coarse.found.empty()) {
+    const Search none{
+        "", sources.predDir.empty() ? refined.looked : refined.looked + ", " + coarse.looked};
+    pair("reflectance", none, gt, files.missing);
+    return;
+  }
+  for (const auto& [name, search] : {std::pair{"refined", refined}, std::pair{"coarse", coarse}}) {
+    if (search.found.empty()) continue;
+    if (auto found = pair(std::string("reflectance ") + name, search, gt, files.missing)) {
+      files.reflectance.push_back({name, *found});
+    }
+  }
+}
+
+void discoverLights(const EvalSources& sources, EvalFiles& files) {
+  if (sources.light.empty() != sources.lightGt.empty()) {
+    throw Error("--light and --light-gt must be given together (prediction and ground truth)");
+  }
+  if (!sources.light.empty()) {
+    requireReadableFile(sources.light);
+    requireReadableFile(sources.lightGt);
+    files.lights.push_back({"light", {sources.light, sources.lightGt}});
+    return;
+  }
+  const auto lights = indexedExrFiles(sources.predDir, "light_");
+  const auto probes = indexedExrFiles(sources.gtDir, "probe_");
+  for (const auto& [index, path] : lights) {
+    const std::string name = "light_" + std::to_string(index);
+    const auto probe = probes.find(index);
+    if (probe == probes.end()) {
+      files.missing.push_back(name + ": no ground truth (looked for " +
+                              joined(sources.gtDir, "probe_" + std::to_string(index) + ".exr") +
+                              ")");
+    } else {
+      files.lights.push_back({name, {path, probe->second}});
+    }
+  }
+  for (const auto& [index, path] : probes) {
+    if (!lights.count(index)) {
+      files.missing.push_back("probe_" + std::to_string(index) + ": no prediction (looked for " +
+                              joined(sources.predDir, "light_" + std::to_string(index) + ".exr") +
+                              ")");
+    }
+  }
+}
+
+}  // namespace
+
+EvalFiles discoverFiles(const EvalSources& sources) {
+  requireDirectory(sources.gtDir, "--gt");
+  requireDirectory(sources.predDir, "--pred");
+  EvalFiles files;
+  files.depth =
+      pair("depth", find(sources.depth, sources.predDir, {"depth.exr"}),
+           find(sources.depthGt, sources.gtDir, {"depth.exr", "depth_gt.exr"}), files.missing);
+  files.normal =
+      pair("normal",
+           find(sources.normal, sources.predDir, {"normal.exr", "normal.png", "output_normal.png"}),
+           find(sources.normalGt, sources.gtDir, {"normal.exr", "normal_gt.png"}), files.missing);
+  discoverReflectance(sources,
+                      find(sources.reflectanceGt, sources.gtDir,
+                           {"reflectance.png", "albedo_gt.png", "reflectance.exr"}),
+                      files);
+  discoverLights(sources, files);
+  if (!files.depth && !files.normal && files.reflectance.empty() && files.lights.empty()) {
+    std::string why;
+    for (const std::string& line : files.missing) why += "; " + line;
+    throw Error("nothing to evaluate" + why);
+  }
+  return files;
+}
+
+}  // namespace rig::eval
