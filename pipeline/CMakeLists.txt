@@ -1,2 +1,3 @@
 # pipeline/: pure computation on images and point clouds, one folder per stage.
 add_subdirectory(core)
+add_subdirectory(depth)
