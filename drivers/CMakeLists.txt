@@ -1,1 +1,26 @@
-# drivers/: nothing is built here yet (see README.md in this folder).
+# Device drivers behind small interfaces, and their fakes. Only these libraries link libusb,
+# libv4l2 or libgpiod; their headers never include those libraries' headers.
+
+# The interfaces and what every driver shares (frames, clock, log).
+add_library(rig_drivers STATIC
+  clock.cpp
+  frame.cpp
+  interfaces.cpp
+  log.cpp
+)
+target_link_libraries(rig_drivers PUBLIC opencv_core)
+
+add_library(rig_drivers_gpio STATIC
+  gpio/button_debouncer.cpp
+  gpio/gpio_button.cpp
+  gpio/gpio_led.cpp
+  gpio/gpiod_line.cpp
+)
+target_link_libraries(rig_drivers_gpio PUBLIC rig_drivers Threads::Threads PRIVATE PkgConfig::LIBGPIOD)
+
+add_library(rig_drivers_fake STATIC
+  fake/fake_gpio.cpp
+  fake/recording_led.cpp
+  fake/scripted_button.cpp
+)
+target_link_libraries(rig_drivers_fake PUBLIC rig_drivers rig_drivers_gpio)

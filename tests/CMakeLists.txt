@@ -15,3 +15,5 @@ function(rig_add_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(drivers)
+add_subdirectory(eval)

@@ -1,0 +1,4 @@
+# Tests of the drivers against their system-boundary fakes.
+rig_add_test(drivers_gpio_test
+  SOURCES gpio_test.cpp
+  LIBS rig_drivers_fake rig_drivers_gpio)
