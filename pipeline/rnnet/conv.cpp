@@ -1,0 +1,149 @@
+// Convolutions: pad once (zero/zero-point rows, wrapped columns), then per output row gather
+// the k x k x cin patches (im2col: k contiguous runs of k * cin values per patch in NHWC) and
+// multiply by the weights.
+#include "pipeline/rnnet/conv.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "pipeline/rnnet/ops.h"
+
+namespace rig::rnnet {
+
+namespace {
+
+// The input with `pad` rows of `fill` above and below and `pad` columns wrapped around from
+// the other side of the panorama on the left and right.
+template <typename T>
+std::vector<T> padInput(const std::vector<T>& in, int h, int w, int c, int pad, T fill,
+                        ThreadPool& pool) {
+  const int pw = w + 2 * pad;
+  const size_t rowElements = static_cast<size_t>(pw) * c;
+  std::vector<T> out(static_cast<size_t>(h + 2 * pad) * rowElements);
+  pool.parallelFor(h + 2 * pad, [&](int y0, int y1) {
+    for (int py = y0; py < y1; ++py) {
+      T* row = out.data() + py * rowElements;
+      const int y = py - pad;
+      if (y < 0 || y >= h) {
+        std::fill(row, row + rowElements, fill);
+        continue;
+      }
+      const T* src = in.data() + static_cast<size_t>(y) * w * c;
+      for (int px = 0; px < pw; ++px) {
+        int x = (px - pad) % w;
+        if (x < 0) x += w;
+        std::memcpy(row + static_cast<size_t>(px) * c, src + static_cast<size_t>(x) * c, sizeof(T) * c);
+      }
+    }
+  });
+  return out;
+}
+
+// Gathers the patches of output row oy into rows of `stride` elements (tail left untouched).
+template <typename T>
+void gatherPatches(const T* padded, int paddedWidth, int c, const Node& n, int oy, int ow,
+                   size_t stride, T* patches) {
+  const size_t run = static_cast<size_t>(n.k) * c;
+  for (int ox = 0; ox < ow; ++ox) {
+    T* dst = patches + ox * stride;
+    for (int ky = 0; ky < n.k; ++ky) {
+      const T* src = padded + (static_cast<size_t>(oy * n.stride + ky) * paddedWidth + ox * n.stride) * c;
+      std::memcpy(dst + ky * run, src, sizeof(T) * run);
+    }
+  }
+}
+
+}  // namespace
+
+FloatConvPlan planFloatConv(const Node& n) {
+  const int depth = n.k * n.k * n.cin;
+  FloatConvPlan plan;
+  plan.weightByDepth.resize(static_cast<size_t>(depth) * n.cout);
+  for (int o = 0; o < n.cout; ++o)
+    for (int d = 0; d < depth; ++d)
+      plan.weightByDepth[static_cast<size_t>(d) * n.cout + o] = n.weight[static_cast<size_t>(o) * depth + d];
+  return plan;
+}
+
+Tensor convFloat(const Tensor& in, const Node& n, const FloatConvPlan& plan, ThreadPool& pool) {
+  const int oh = windowOutputExtent(in.height, n.k, n.stride, n.pad);
+  const int ow = windowOutputExtent(in.width, n.k, n.stride, n.pad);
+  const int depth = n.k * n.k * n.cin, cout = n.cout;
+  const std::vector<float> padded = padInput(in.f, in.height, in.width, in.channels, n.pad, 0.0f, pool);
+  Tensor out = Tensor::makeFloat(oh, ow, cout);
+  pool.parallelFor(oh, [&](int y0, int y1) {
+    std::vector<float> patches(static_cast<size_t>(ow) * depth);
+    for (int oy = y0; oy < y1; ++oy) {
+      gatherPatches(padded.data(), in.width + 2 * n.pad, in.channels, n, oy, ow, depth, patches.data());
+      for (int ox = 0; ox < ow; ++ox) {
+        float* o = out.f.data() + (static_cast<size_t>(oy) * ow + ox) * cout;
+        std::copy(n.bias.begin(), n.bias.end(), o);
+        const float* a = patches.data() + static_cast<size_t>(ox) * depth;
+        for (int d = 0; d < depth; ++d) {
+          const float v = a[d];
+          const float* w = plan.weightByDepth.data() + static_cast<size_t>(d) * cout;
+          for (int c = 0; c < cout; ++c) o[c] += v * w[c];
+        }
+        if (n.relu)
+          for (int c = 0; c < cout; ++c) o[c] = std::max(o[c], 0.0f);
+      }
+    }
+  });
+  return out;
+}
+
+Int8ConvPlan planInt8Conv(const Node& n, QuantParams inQ, const Int8Kernel& kernel) {
+  Int8ConvPlan plan;
+  plan.kernel = &kernel;
+  const int depth = n.k * n.k * n.cin;
+  kernel.pack(n.qweight.data(), n.cout, depth, plan.packed);
+  plan.inZeroPoint = inQ.zeroPoint;
+  plan.bias.resize(n.cout);
+  plan.multiplier.resize(n.cout);
+  plan.dequantScale.resize(n.cout);
+  for (int o = 0; o < n.cout; ++o) {
+    plan.bias[o] = n.qbias[o] - inQ.zeroPoint * plan.packed.rowSum[o];
+    const double realScale = static_cast<double>(inQ.scale) * n.weightScale[o];
+    plan.dequantScale[o] = static_cast<float>(realScale);
+    if (!n.floatOutput) plan.multiplier[o] = fixed::quantizeMultiplier(realScale / n.outQ.scale);
+  }
+  return plan;
+}
+
+Tensor convInt8(const Tensor& in, const Node& n, const Int8ConvPlan& plan, ThreadPool& pool) {
+  const int oh = windowOutputExtent(in.height, n.k, n.stride, n.pad);
+  const int ow = windowOutputExtent(in.width, n.k, n.stride, n.pad);
+  const int cout = n.cout;
+  const size_t stride = plan.packed.paddedDepth;
+  // Padding with the zero point: real zero, so the correction folded into plan.bias holds.
+  const std::vector<uint8_t> padded = padInput(in.u8, in.height, in.width, in.channels, n.pad,
+                                               static_cast<uint8_t>(plan.inZeroPoint), pool);
+  Tensor out = n.floatOutput ? Tensor::makeFloat(oh, ow, cout)
+                             : Tensor::makeQuantized(oh, ow, cout, n.outQ);
+  const int32_t lo = n.relu ? n.outQ.zeroPoint : 0;
+  pool.parallelFor(oh, [&](int y0, int y1) {
+    std::vector<uint8_t> patches(static_cast<size_t>(ow) * stride, 0);
+    std::vector<int32_t> acc(static_cast<size_t>(ow) * cout);
+    for (int oy = y0; oy < y1; ++oy) {
+      gatherPatches(padded.data(), in.width + 2 * n.pad, in.channels, n, oy, ow, stride, patches.data());
+      plan.kernel->gemm(patches.data(), ow, plan.packed, acc.data());
+      const size_t base = static_cast<size_t>(oy) * ow * cout;
+      if (n.floatOutput) {
+        for (int ox = 0; ox < ow; ++ox)
+          for (int c = 0; c < cout; ++c) {
+            float v = plan.dequantScale[c] * static_cast<float>(acc[static_cast<size_t>(ox) * cout + c] + plan.bias[c]);
+            out.f[base + static_cast<size_t>(ox) * cout + c] = n.relu ? std::max(v, 0.0f) : v;
+          }
+      } else {
+        for (int ox = 0; ox < ow; ++ox)
+          for (int c = 0; c < cout; ++c)
+            out.u8[base + static_cast<size_t>(ox) * cout + c] = fixed::requantize(
+                acc[static_cast<size_t>(ox) * cout + c] + plan.bias[c], plan.multiplier[c],
+                n.outQ.zeroPoint, lo);
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace rig::rnnet

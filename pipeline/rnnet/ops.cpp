@@ -1,0 +1,227 @@
+// The non-convolution RN-Net operations, float and uint8.
+#include "pipeline/rnnet/ops.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pipeline/core/error.h"
+#include "pipeline/rnnet/fixed_point.h"
+
+namespace rig::rnnet {
+
+namespace {
+
+// Wrap-around column index (the panorama's +-180 degree seam).
+inline int wrapColumn(int x, int width) {
+  x %= width;
+  return x < 0 ? x + width : x;
+}
+
+template <typename T>
+void maxPoolRows(const T* in, int h, int w, int c, const Node& n, T* out, int ow, int y0,
+                 int y1, T lowest) {
+  for (int oy = y0; oy < y1; ++oy)
+    for (int ox = 0; ox < ow; ++ox) {
+      T* o = out + (static_cast<size_t>(oy) * ow + ox) * c;
+      std::fill(o, o + c, lowest);
+      for (int ky = 0; ky < n.k; ++ky) {
+        const int y = oy * n.stride - n.pad + ky;
+        if (y < 0 || y >= h) continue;  // height padding: -inf, never the maximum
+        for (int kx = 0; kx < n.k; ++kx) {
+          const T* p = in + (static_cast<size_t>(y) * w + wrapColumn(ox * n.stride - n.pad + kx, w)) * c;
+          for (int ch = 0; ch < c; ++ch) o[ch] = std::max(o[ch], p[ch]);
+        }
+      }
+    }
+}
+
+// PyTorch's source index for align_corners=False (area_pixel_compute_source_index, linear).
+struct LinearTap {
+  int i0, i1;
+  float l0, l1;  // float weights
+  int w0, w1;    // integer weights in units of 1 / (2 factor)
+};
+
+std::vector<LinearTap> linearTaps(int outExtent, int inExtent, int factor) {
+  std::vector<LinearTap> taps(outExtent);
+  const float scale = 1.0f / static_cast<float>(factor);
+  for (int o = 0; o < outExtent; ++o) {
+    float src = scale * (static_cast<float>(o) + 0.5f) - 0.5f;
+    src = std::max(src, 0.0f);
+    const int i0 = std::min(static_cast<int>(src), inExtent - 1);
+    const float lambda = std::clamp(src - static_cast<float>(i0), 0.0f, 1.0f);
+    const int i1 = i0 + (i0 < inExtent - 1 ? 1 : 0);
+    const int twice = std::max(2 * o + 1 - factor, 0);  // 2 factor * src, exact
+    const int frac = twice - (twice / (2 * factor)) * (2 * factor);
+    taps[o] = {i0, i1, 1.0f - lambda, lambda, 2 * factor - frac, frac};
+  }
+  return taps;
+}
+
+}  // namespace
+
+Tensor inputNorm(const Tensor& in, const Node& n) {
+  Tensor out = Tensor::makeFloat(in.height, in.width, in.channels);
+  const size_t pixels = static_cast<size_t>(in.height) * in.width;
+  for (size_t p = 0; p < pixels; ++p)
+    for (int c = 0; c < in.channels; ++c)
+      out.f[p * in.channels + c] = in.f[p * in.channels + c] * n.scale[c] + n.shift[c];
+  return out;
+}
+
+Tensor maxPool(const Tensor& in, const Node& n, ThreadPool& pool) {
+  const int oh = windowOutputExtent(in.height, n.k, n.stride, n.pad);
+  const int ow = windowOutputExtent(in.width, n.k, n.stride, n.pad);
+  if (in.quantized) {
+    Tensor out = Tensor::makeQuantized(oh, ow, in.channels, in.q);
+    pool.parallelFor(oh, [&](int y0, int y1) {
+      maxPoolRows<uint8_t>(in.u8.data(), in.height, in.width, in.channels, n, out.u8.data(), ow,
+                           y0, y1, 0);
+    });
+    return out;
+  }
+  Tensor out = Tensor::makeFloat(oh, ow, in.channels);
+  pool.parallelFor(oh, [&](int y0, int y1) {
+    maxPoolRows<float>(in.f.data(), in.height, in.width, in.channels, n, out.f.data(), ow, y0, y1,
+                       -std::numeric_limits<float>::infinity());
+  });
+  return out;
+}
+
+Tensor avgPool(const Tensor& in, const Node& n) {
+  const int oh = in.height / n.k, ow = in.width / n.k, c = in.channels;
+  Tensor out = Tensor::makeFloat(oh, ow, c);
+  const float inv = 1.0f / static_cast<float>(n.k * n.k);
+  std::vector<float> sum(c);
+  for (int oy = 0; oy < oh; ++oy)
+    for (int ox = 0; ox < ow; ++ox) {
+      std::fill(sum.begin(), sum.end(), 0.0f);
+      for (int ky = 0; ky < n.k; ++ky)
+        for (int kx = 0; kx < n.k; ++kx) {
+          const float* p = in.f.data() + (static_cast<size_t>(oy * n.k + ky) * in.width + ox * n.k + kx) * c;
+          for (int ch = 0; ch < c; ++ch) sum[ch] += p[ch];
+        }
+      float* o = out.f.data() + (static_cast<size_t>(oy) * ow + ox) * c;
+      for (int ch = 0; ch < c; ++ch) o[ch] = sum[ch] * inv;
+    }
+  return out;
+}
+
+Tensor upsample(const Tensor& in, const Node& n, ThreadPool& pool) {
+  const int f = n.factor, oh = in.height * f, ow = in.width * f, c = in.channels;
+  const std::vector<LinearTap> rows = linearTaps(oh, in.height, f);
+  const std::vector<LinearTap> cols = linearTaps(ow, in.width, f);
+  if (in.quantized) {
+    Tensor out = Tensor::makeQuantized(oh, ow, c, in.q);
+    const int denominator = 4 * f * f, half = denominator / 2;
+    pool.parallelFor(oh, [&](int y0, int y1) {
+      for (int oy = y0; oy < y1; ++oy) {
+        const LinearTap& ty = rows[oy];
+        const uint8_t* r0 = in.u8.data() + static_cast<size_t>(ty.i0) * in.width * c;
+        const uint8_t* r1 = in.u8.data() + static_cast<size_t>(ty.i1) * in.width * c;
+        uint8_t* o = out.u8.data() + static_cast<size_t>(oy) * ow * c;
+        for (int ox = 0; ox < ow; ++ox) {
+          const LinearTap& tx = cols[ox];
+          const size_t a = static_cast<size_t>(tx.i0) * c, b = static_cast<size_t>(tx.i1) * c;
+          for (int ch = 0; ch < c; ++ch) {
+            const int top = tx.w0 * r0[a + ch] + tx.w1 * r0[b + ch];
+            const int bottom = tx.w0 * r1[a + ch] + tx.w1 * r1[b + ch];
+            o[static_cast<size_t>(ox) * c + ch] =
+                static_cast<uint8_t>((ty.w0 * top + ty.w1 * bottom + half) / denominator);
+          }
+        }
+      }
+    });
+    return out;
+  }
+  Tensor out = Tensor::makeFloat(oh, ow, c);
+  pool.parallelFor(oh, [&](int y0, int y1) {
+    for (int oy = y0; oy < y1; ++oy) {
+      const LinearTap& ty = rows[oy];
+      const float* r0 = in.f.data() + static_cast<size_t>(ty.i0) * in.width * c;
+      const float* r1 = in.f.data() + static_cast<size_t>(ty.i1) * in.width * c;
+      float* o = out.f.data() + static_cast<size_t>(oy) * ow * c;
+      for (int ox = 0; ox < ow; ++ox) {
+        const LinearTap& tx = cols[ox];
+        const size_t a = static_cast<size_t>(tx.i0) * c, b = static_cast<size_t>(tx.i1) * c;
+        for (int ch = 0; ch < c; ++ch)
+          o[static_cast<size_t>(ox) * c + ch] = ty.l0 * (tx.l0 * r0[a + ch] + tx.l1 * r0[b + ch]) +
+                                                ty.l1 * (tx.l0 * r1[a + ch] + tx.l1 * r1[b + ch]);
+      }
+    }
+  });
+  return out;
+}
+
+Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool) {
+  if (a.height != b.height || a.width != b.width || a.channels != b.channels)
+    throw Error("rnnet add: input sizes differ (" + std::to_string(a.height) + "x" +
+                std::to_string(a.width) + " vs " + std::to_string(b.height) + "x" +
+                std::to_string(b.width) + "); the input size must be divisible by the net's strides");
+  const int rows = a.height;
+  const size_t rowElements = static_cast<size_t>(a.width) * a.channels;
+  if (a.quantized) {
+    Tensor out = Tensor::makeQuantized(a.height, a.width, a.channels, n.outQ);
+    const fixed::AddParams p = fixed::makeAddParams(a.q.scale, a.q.zeroPoint, b.q.scale,
+                                                    b.q.zeroPoint, n.outQ.scale,
+                                                    n.outQ.zeroPoint, n.relu);
+    pool.parallelFor(rows, [&](int y0, int y1) {
+      for (size_t i = y0 * rowElements; i < y1 * rowElements; ++i)
+        out.u8[i] = fixed::quantizedAdd(a.u8[i], b.u8[i], p);
+    });
+    return out;
+  }
+  Tensor out = Tensor::makeFloat(a.height, a.width, a.channels);
+  pool.parallelFor(rows, [&](int y0, int y1) {
+    for (size_t i = y0 * rowElements; i < y1 * rowElements; ++i) {
+      const float s = a.f[i] + b.f[i];
+      out.f[i] = n.relu ? std::max(s, 0.0f) : s;
+    }
+  });
+  return out;
+}
+
+Tensor sigmoid(const Tensor& in) {
+  Tensor out = Tensor::makeFloat(in.height, in.width, in.channels);
+  for (size_t i = 0; i < in.f.size(); ++i) out.f[i] = 1.0f / (1.0f + std::exp(-in.f[i]));
+  return out;
+}
+
+Tensor normalizeFacing(const Tensor& in, const Node& n) {
+  Tensor out = Tensor::makeFloat(in.height, in.width, 3);
+  const double pi = 3.14159265358979323846;
+  for (int y = 0; y < in.height; ++y) {
+    const double phi = pi * (y + 0.5) / in.height - pi / 2;
+    for (int x = 0; x < in.width; ++x) {
+      const double lambda = 2 * pi * (x + 0.5) / in.width - pi;
+      const float d[3] = {static_cast<float>(std::cos(phi) * std::sin(lambda)),
+                          static_cast<float>(std::sin(phi)),
+                          static_cast<float>(std::cos(phi) * std::cos(lambda))};
+      const float* v = in.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
+      const float norm = std::max(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), n.eps);
+      float u[3] = {v[0] / norm, v[1] / norm, v[2] / norm};
+      const float facing = u[0] * d[0] + u[1] * d[1] + u[2] * d[2] > 0 ? -1.0f : 1.0f;
+      float* o = out.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
+      for (int c = 0; c < 3; ++c) o[c] = u[c] * facing;
+    }
+  }
+  return out;
+}
+
+Tensor quantize(const Tensor& in, const Node& n) {
+  Tensor out = Tensor::makeQuantized(in.height, in.width, in.channels, n.outQ);
+  for (size_t i = 0; i < in.f.size(); ++i)
+    out.u8[i] = fixed::quantizeValue(in.f[i], n.outQ.scale, n.outQ.zeroPoint);
+  return out;
+}
+
+Tensor dequantize(const Tensor& in) {
+  if (!in.quantized) return in;
+  Tensor out = Tensor::makeFloat(in.height, in.width, in.channels);
+  for (size_t i = 0; i < in.u8.size(); ++i)
+    out.f[i] = in.q.scale * static_cast<float>(static_cast<int32_t>(in.u8[i]) - in.q.zeroPoint);
+  return out;
+}
+
+}  // namespace rig::rnnet

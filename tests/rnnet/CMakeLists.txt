@@ -1,0 +1,8 @@
+# RN-Net runtime tests: golden float vs PyTorch, fixed-point arithmetic, kernel bit-exactness,
+# model-file robustness, quantization error; the trained-model quality check skips until
+# a trained model is shipped.
+rig_add_test(rnnet_tests
+  SOURCES golden_test.cpp
+  LIBS rig_rnnet nlohmann_json::nlohmann_json)
+target_compile_definitions(rnnet_tests PRIVATE
+  RIG_RNNET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
