@@ -5,6 +5,7 @@
 add_library(rig_drivers STATIC
   clock.cpp
   frame.cpp
+  frame_pairing.cpp
   interfaces.cpp
   log.cpp
 )
@@ -18,9 +19,18 @@ add_library(rig_drivers_gpio STATIC
 )
 target_link_libraries(rig_drivers_gpio PUBLIC rig_drivers Threads::Threads PRIVATE PkgConfig::LIBGPIOD)
 
+# The recording format (drivers/RECORDING.md).
+add_library(rig_drivers_recording STATIC
+  recording/recording.cpp
+)
+target_link_libraries(rig_drivers_recording PUBLIC rig_drivers opencv_imgcodecs opencv_imgproc
+  PRIVATE nlohmann_json::nlohmann_json)
+
 add_library(rig_drivers_fake STATIC
   fake/fake_gpio.cpp
   fake/recording_led.cpp
+  fake/replay_camera.cpp
   fake/scripted_button.cpp
+  fake/synthetic_session.cpp
 )
-target_link_libraries(rig_drivers_fake PUBLIC rig_drivers rig_drivers_gpio)
+target_link_libraries(rig_drivers_fake PUBLIC rig_drivers rig_drivers_gpio rig_drivers_recording)

@@ -2,3 +2,6 @@
 rig_add_test(drivers_gpio_test
   SOURCES gpio_test.cpp
   LIBS rig_drivers_fake rig_drivers_gpio)
+rig_add_test(drivers_recording_test
+  SOURCES recording_test.cpp
+  LIBS rig_drivers_fake rig_drivers_recording)

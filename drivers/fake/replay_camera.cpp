@@ -1,0 +1,176 @@
+// ReplayCamera: recorded frames played back through the Camera interface, with faults.
+#include "drivers/fake/replay_camera.h"
+
+#include <algorithm>
+#include <cerrno>
+
+#include "drivers/log.h"
+
+namespace rig::drivers {
+
+ReplayCamera::ReplayCamera(std::shared_ptr<const Recording> recording, std::string cameraId,
+                           ReplayTiming timing, ReplayFaults faults, Clock& clock)
+    : recording_(std::move(recording)),
+      cameraId_(std::move(cameraId)),
+      timing_(timing),
+      faults_(std::move(faults)),
+      clock_(clock) {}
+
+void ReplayCamera::pushEvent(CameraEvent::Kind kind, uint64_t count) {
+  events_.push_back({kind, clock_.nowNs(), count});
+}
+
+int ReplayCamera::open() {
+  if (open_) return 0;
+  if (unplugged_) {
+    if (clock_.nowNs() < unpluggedAtNs_ + faults_.replugAfterNs) return -ENODEV;
+    unplugged_ = false;
+    pushEvent(CameraEvent::Kind::Replugged);
+  }
+  const RecordedCamera* camera = recording_->camera(cameraId_);
+  if (!camera) {
+    logError("replay: recording " + recording_->directory + " has no camera \"" + cameraId_ + "\"");
+    return -ENOENT;
+  }
+  if (frames_.empty() && next_ == 0) {
+    frames_ = recording_->framesOf(cameraId_);
+    controls_ = camera->controls;
+  }
+  open_ = true;
+  return 0;
+}
+
+void ReplayCamera::close() {
+  streaming_ = false;
+  open_ = false;
+}
+
+CameraIdentity ReplayCamera::identity() const {
+  CameraIdentity identity;
+  if (const RecordedCamera* camera = recording_->camera(cameraId_)) identity = camera->identity;
+  identity.node = recording_->directory + "#" + cameraId_;
+  return identity;
+}
+
+std::vector<CameraMode> ReplayCamera::modes() {
+  const RecordedCamera* camera = recording_->camera(cameraId_);
+  if (!camera) return {};
+  return {camera->mode};
+}
+
+int ReplayCamera::configure(const CameraMode& mode) {
+  if (!open_) return unplugged_ ? -ENODEV : -EBADF;
+  const RecordedCamera* camera = recording_->camera(cameraId_);
+  if (mode.width != camera->mode.width || mode.height != camera->mode.height) return -EINVAL;
+  return 0;
+}
+
+int ReplayCamera::start() {
+  if (!open_) return unplugged_ ? -ENODEV : -EBADF;
+  streaming_ = true;
+  // Original timing: the clock now stands for the recording's first instant. After a replug
+  // it stands for the next frame's instant instead (what happened meanwhile is lost below).
+  const int64_t recordingStart = recording_->startNs();
+  if (next_ == 0 || next_ >= frames_.size()) {
+    startClockNs_ = clock_.nowNs();
+  } else if (resumeAfterUnplug_) {
+    resumeAfterUnplug_ = false;
+    // Frames due while the camera was away are gone, as on a real device.
+    const int64_t away = clock_.nowNs() - unpluggedAtNs_;
+    const int64_t resumeAt = frames_[next_ - 1].monotonicNs + away;
+    while (next_ < frames_.size() && frames_[next_].monotonicNs < resumeAt) ++next_;
+    startClockNs_ = clock_.nowNs() - (resumeAt - recordingStart);
+  }
+  return 0;
+}
+
+int ReplayCamera::stop() {
+  streaming_ = false;
+  return 0;
+}
+
+int ReplayCamera::nextFrame(Frame& frame, int timeoutMs) {
+  if (unplugged_) return -ENODEV;
+  if (!open_ || !streaming_) return -EBADF;
+  const int64_t deadline = clock_.nowNs() + int64_t{std::max(timeoutMs, 0)} * 1000000;
+  while (next_ < frames_.size() && faults_.dropSequences.count(frames_[next_].sequence)) ++next_;
+  if (next_ >= frames_.size()) {
+    // The recording is over: like a camera that stopped sending.
+    clock_.sleepUntilNs(deadline);
+    return -EAGAIN;
+  }
+  const RecordedFrame& recorded = frames_[next_];
+  if (timing_ == ReplayTiming::Original) {
+    const int64_t due = startClockNs_ + (recorded.monotonicNs - recording_->startNs());
+    if (due > deadline) {
+      clock_.sleepUntilNs(deadline);
+      return -EAGAIN;
+    }
+    clock_.sleepUntilNs(due);
+  }
+  if (faults_.unplugAtSequence && *faults_.unplugAtSequence == recorded.sequence && !unplugDone_) {
+    unplugDone_ = true;
+    resumeAfterUnplug_ = true;
+    unplugged_ = true;
+    open_ = false;
+    streaming_ = false;
+    unpluggedAtNs_ = clock_.nowNs();
+    ++next_;
+    pushEvent(CameraEvent::Kind::Unplugged);
+    return -ENODEV;
+  }
+  ++next_;
+  if (lastSequence_ && recorded.sequence > *lastSequence_ + 1) {
+    pushEvent(CameraEvent::Kind::FramesDropped, recorded.sequence - *lastSequence_ - 1);
+  }
+  lastSequence_ = recorded.sequence;
+
+  std::string error;
+  std::vector<uint8_t> bytes;
+  if (int e = readRecordedFrame(*recording_, recorded, bytes, error)) {
+    logError("replay: " + error);
+    return e;
+  }
+  if (faults_.corruptSequences.count(recorded.sequence)) {
+    // A transfer cut short, as a real camera delivers now and then.
+    bytes.resize(bytes.size() / 3);
+    for (size_t i = 0; i < bytes.size(); i += 7) bytes[i] ^= 0x5A;
+  }
+  frame = Frame{};
+  frame.image = decodeImageBytes(bytes);
+  frame.encoded = std::move(bytes);
+  frame.encoding = recorded.encoding;
+  frame.monotonicNs = recorded.monotonicNs;
+  frame.deviceTimestampNs = recorded.deviceTimestampNs;
+  frame.sequence = recorded.sequence;
+  if (frame.image.empty()) {
+    pushEvent(CameraEvent::Kind::CorruptFrame);
+    return -EBADMSG;
+  }
+  return 0;
+}
+
+int ReplayCamera::setControls(const CameraControls& controls) {
+  if (!open_) return unplugged_ ? -ENODEV : -EBADF;
+  if (controls.autoExposure) controls_.autoExposure = controls.autoExposure;
+  if (controls.exposureTime100us) controls_.exposureTime100us = controls.exposureTime100us;
+  if (controls.gain) controls_.gain = controls.gain;
+  if (controls.autoWhiteBalance) controls_.autoWhiteBalance = controls.autoWhiteBalance;
+  if (controls.whiteBalanceKelvin) controls_.whiteBalanceKelvin = controls.whiteBalanceKelvin;
+  return 0;
+}
+
+int ReplayCamera::getControls(CameraControls& controls) {
+  if (!open_) return unplugged_ ? -ENODEV : -EBADF;
+  controls = controls_;
+  return 0;
+}
+
+bool ReplayCamera::pollEvent(CameraEvent& event) {
+  if (events_.empty()) return false;
+  event = events_.front();
+  events_.pop_front();
+  return true;
+}
+
+}  // namespace rig::drivers
