@@ -2,10 +2,10 @@
 //
 // Rounding, as gemmlowp (fixedpoint/fixedpoint.h) and TFLite (kernels/internal/common.h)
 // define it:
-// - saturatingRoundingDoublingHighMul(a, b) = round(a * b / 2^31) with ties rounded away from
-//   zero (the nudge is +2^30 for a non-negative product, 1 - 2^30 for a negative one, then the
-//   64-bit sum is divided with truncation towards zero); the only overflow, a = b = INT32_MIN,
-//   saturates to INT32_MAX.
+// - saturatingRoundingDoublingHighMul(a, b) = a * b / 2^31 rounded to nearest: the 64-bit
+//   product gets a nudge of +2^30 (non-negative) or 1 - 2^30 (negative) and is divided with
+//   truncation towards zero, so exact ties go towards +infinity (1.5 -> 2, -1.5 -> -1,
+//   -0.5 -> 0); the only overflow, a = b = INT32_MIN, saturates to INT32_MAX.
 // - roundingDivideByPOT(x, e) = x / 2^e rounded to nearest, ties away from zero (the remainder
 //   is compared with a threshold that is one larger for negative x).
 // - multiplyByQuantizedMultiplier(x, m, shift) = roundingDivideByPOT(srdhm(x * 2^max(shift,0),
