@@ -50,9 +50,12 @@ TEST(RnnetKernels, ScalarIsAlwaysAvailableAndFirst) {
   std::printf("int8 kernels on this machine:%s\n", names.c_str());
 #if defined(__x86_64__)
   // The x86 SIMD kernels must not silently drop out of the build where the CPU has them.
-  if (__builtin_cpu_supports("avx2")) EXPECT_NE(findKernel(KernelChoice::Avx2), nullptr);
-  if (__builtin_cpu_supports("avx512vnni") && __builtin_cpu_supports("avx512bw"))
+  if (__builtin_cpu_supports("avx2")) {
+    EXPECT_NE(findKernel(KernelChoice::Avx2), nullptr);
+  }
+  if (__builtin_cpu_supports("avx512vnni") && __builtin_cpu_supports("avx512bw")) {
     EXPECT_NE(findKernel(KernelChoice::Avx512Vnni), nullptr);
+  }
 #endif
   EXPECT_NE(findKernel(KernelChoice::Auto), nullptr);
   EXPECT_THROW(parseKernelChoice("sse9"), std::exception);
