@@ -148,14 +148,15 @@ DepthResult estimateDepth(const cv::Mat& top, const cv::Mat& bottom, double base
   }
 
   cv::Mat filled = depth.clone();
-  fillAlongColumns(filled);
+  fillOcclusions(filled, disparity, 2.f);
   fillPolarCaps(filled);
+  fillSmoothly(filled);
   // Filled pixels take part in the edge-aware pass only weakly, so the measured depth on the
   // same side of an image edge decides their value.
   cv::Mat weight = cv::max(result.confidence, kFilledConfidence);
   weight.setTo(kFilledConfidence, ~result.measured);
-  const int radius = std::max(1, static_cast<int>(std::lround(6 * scale)));
-  cv::Mat smoothed = jointBilateral(filled, top, weight, radius, 12.0);
+  const int radius = std::max(1, static_cast<int>(std::lround(options.smoothRadius * scale)));
+  cv::Mat smoothed = jointBilateral(filled, top, weight, radius, options.smoothColourSigma);
   if (!options.smooth) depth.copyTo(smoothed, result.measured);
   result.depth = smoothed;
   result.confidence.setTo(kFilledConfidence, ~result.measured & (result.depth > 0.f));

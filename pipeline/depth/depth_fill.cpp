@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "pipeline/core/equirect.h"
 
 namespace rig::depth {
@@ -22,8 +24,9 @@ float median(std::vector<float>& values) {
 
 }  // namespace
 
-void fillAlongColumns(cv::Mat& depth) {
-  CV_Assert(depth.type() == CV_32F);
+void fillOcclusions(cv::Mat& depth, const cv::Mat& disparity, float slack) {
+  CV_Assert(depth.type() == CV_32F && disparity.type() == CV_32F &&
+            depth.size() == disparity.size());
   const int rows = depth.rows;
   cv::parallel_for_(cv::Range(0, depth.cols), [&](const cv::Range& range) {
     for (int u = range.start; u < range.end; ++u) {
@@ -31,14 +34,13 @@ void fillAlongColumns(cv::Mat& depth) {
       for (int v = 0; v < rows; ++v) {
         const float here = depth.at<float>(v, u);
         if (!(here > 0.f)) continue;
-        if (lastValid >= 0 && v - lastValid > 1) {
-          const float above = depth.at<float>(lastValid, u);
-          const bool sameSurface =
-              std::max(above, here) < kSameSurfaceRatio * std::min(above, here);
-          const float farther = std::max(above, here);
-          for (int w = lastValid + 1; w < v; ++w) {
-            const float t = static_cast<float>(w - lastValid) / (v - lastValid);
-            depth.at<float>(w, u) = sameSurface ? above + t * (here - above) : farther;
+        const int gap = v - lastValid - 1;
+        if (lastValid >= 0 && gap > 0) {
+          const float jump =
+              std::abs(disparity.at<float>(v, u) - disparity.at<float>(lastValid, u));
+          if (gap <= jump + slack) {
+            const float farther = std::max(depth.at<float>(lastValid, u), here);
+            for (int w = lastValid + 1; w < v; ++w) depth.at<float>(w, u) = farther;
           }
         }
         lastValid = v;
@@ -53,11 +55,12 @@ void fillPolarCaps(cv::Mat& depth) {
   const int rows = depth.rows, cols = depth.cols;
   // Rows of the plane estimate: the first valid pixels of the column, this many rows deep.
   const int sampleRows = std::max(2, rows / 32);
-  const int smoothColumns = std::max(2, cols / 64);
+  const int smoothColumns = std::max(2, cols / 32);
   for (const bool topCap : {true, false}) {
     std::vector<int> edge(cols, -1);
     std::vector<float> height(cols, 0.f);  // plane offset along y, or 0 when unknown
-    std::vector<float> samples;
+    std::vector<float> edgeDepth(cols, 0.f);
+    std::vector<float> samples, depths;
     for (int u = 0; u < cols; ++u) {
       int v = topCap ? 0 : rows - 1;
       const int step = topCap ? 1 : -1;
@@ -65,11 +68,15 @@ void fillPolarCaps(cv::Mat& depth) {
       if (v < 0 || v >= rows) continue;
       edge[u] = v;
       samples.clear();
+      depths.clear();
       for (int k = 0; k < sampleRows && v >= 0 && v < rows; ++k, v += step) {
         const float d = depth.at<float>(v, u);
-        if (d > 0.f) samples.push_back(d * static_cast<float>(std::sin(grid.latitude(v))));
+        if (!(d > 0.f)) continue;
+        samples.push_back(d * static_cast<float>(std::sin(grid.latitude(v))));
+        depths.push_back(d);
       }
       height[u] = median(samples);
+      edgeDepth[u] = median(depths);
     }
     // Smooth the plane height over neighbouring columns (wrapping at the seam) so one bad
     // column does not become a spike towards the pole.
@@ -84,7 +91,6 @@ void fillPolarCaps(cv::Mat& depth) {
     }
     for (int u = 0; u < cols; ++u) {
       if (edge[u] < 0) continue;
-      const float edgeDepth = depth.at<float>(edge[u], u);
       const int begin = topCap ? 0 : edge[u] + 1;
       const int end = topCap ? edge[u] : rows;
       for (int v = begin; v < end; ++v) {
@@ -92,27 +98,54 @@ void fillPolarCaps(cv::Mat& depth) {
         // A plane on the far side of the camera (wrong sign) is no ceiling/floor: keep the
         // edge depth. Bound the growth so a nearly level ray cannot run off to a huge depth.
         float d = smoothed[u] / sine;
-        if (!(d > 0.f) || !std::isfinite(d)) d = edgeDepth;
-        depth.at<float>(v, u) = std::clamp(d, 0.5f * edgeDepth, 2.f * edgeDepth);
+        if (!(d > 0.f) || !std::isfinite(d)) d = edgeDepth[u];
+        depth.at<float>(v, u) = std::clamp(d, 0.5f * edgeDepth[u], 2.f * edgeDepth[u]);
       }
     }
   }
-  // Columns with no valid pixel at all take the nearest filled column along each row.
-  for (int v = 0; v < rows; ++v) {
-    float* row = depth.ptr<float>(v);
-    int seed = -1;
-    for (int u = 0; u < cols; ++u) {
-      if (row[u] > 0.f) seed = u;
-    }
-    if (seed < 0) continue;
-    float last = row[seed];
-    for (int k = 1; k <= cols; ++k) {
-      const int u = (seed + k) % cols;
-      if (row[u] > 0.f) {
-        last = row[u];
-      } else {
-        row[u] = last;
-      }
+}
+
+void fillSmoothly(cv::Mat& depth) {
+  CV_Assert(depth.type() == CV_32F);
+  // Level k holds (sum of w / depth, sum of w) averaged over 2^k x 2^k blocks.
+  std::vector<cv::Mat> inverse, weight;
+  cv::Mat w0 = cv::Mat(depth > 0.f) / 255;
+  w0.convertTo(w0, CV_32F);
+  cv::Mat i0;
+  cv::divide(1.0, depth, i0);
+  i0.setTo(0.f, w0 == 0.f);
+  inverse.push_back(i0);
+  weight.push_back(w0);
+  while (inverse.back().rows > 1 && inverse.back().cols > 1) {
+    double minWeight;
+    cv::minMaxLoc(weight.back(), &minWeight);
+    if (minWeight > 0.0) break;
+    cv::Mat i, w;
+    const cv::Size half((inverse.back().cols + 1) / 2, (inverse.back().rows + 1) / 2);
+    cv::resize(inverse.back(), i, half, 0, 0, cv::INTER_AREA);
+    cv::resize(weight.back(), w, half, 0, 0, cv::INTER_AREA);
+    inverse.push_back(i);
+    weight.push_back(w);
+  }
+  // Normalise each level, then fill each finer level's holes from the coarser one.
+  std::vector<cv::Mat> value(inverse.size());
+  for (size_t k = 0; k < inverse.size(); ++k) {
+    cv::divide(inverse[k], cv::max(weight[k], 1e-12f), value[k]);
+  }
+  for (size_t k = inverse.size() - 1; k-- > 0;) {
+    cv::Mat coarse;
+    cv::resize(value[k + 1], coarse, value[k].size(), 0, 0, cv::INTER_LINEAR);
+    // Partly covered blocks blend towards the coarse value as their weight falls.
+    cv::Mat w = cv::min(weight[k], 1.f);
+    value[k] = value[k].mul(w) + coarse.mul(1.f - w);
+  }
+  cv::Mat filled;
+  cv::divide(1.0, value[0], filled);
+  for (int v = 0; v < depth.rows; ++v) {
+    float* d = depth.ptr<float>(v);
+    const float* f = filled.ptr<float>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      if (!(d[u] > 0.f) && f[u] > 0.f && std::isfinite(f[u])) d[u] = f[u];
     }
   }
 }

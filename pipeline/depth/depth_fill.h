@@ -5,15 +5,21 @@
 
 namespace rig::depth {
 
-// Fills every 0 of `depth` (CV_32F, equirect) that lies between two valid pixels of its column
-// (the disparity direction, where occlusions run): with the farther of the two ends, since an
-// occluded pixel is background, or by linear interpolation when the ends nearly agree.
-void fillAlongColumns(cv::Mat& depth);
+// Fills the occlusions of `depth` (CV_32F, equirect, 0 = hole): a run of holes along a column
+// (the disparity direction) between two valid pixels whose row disparities (`disparity`,
+// CV_32F) differ by at least the run's length, less `slack`, is the background hidden from the
+// bottom camera by the foreground, so it takes the farther end's depth. Other holes are left.
+void fillOcclusions(cv::Mat& depth, const cv::Mat& disparity, float slack);
 
 // Fills the zeros left above the first and below the last valid pixel of each column (the
 // polar caps) assuming a horizontal plane (ceiling, floor) whose height is taken from the
 // nearest valid pixels, smoothed across neighbouring columns and wrapped at the seam.
 void fillPolarCaps(cv::Mat& depth);
+
+// Fills every remaining hole from its surroundings by push-pull: inverse depth averaged over
+// ever coarser levels until each hole is covered, then interpolated back down. Smooth, not
+// edge-aware (jointBilateral() restores the edges). Holes stay only if nothing is valid.
+void fillSmoothly(cv::Mat& depth);
 
 // Joint bilateral filter of `depth` guided by `guide` (CV_8UC3 or CV_8UC1, same size),
 // weighting each neighbour by `weight` (CV_32F >= 0, e.g. confidence) as well; columns wrap
