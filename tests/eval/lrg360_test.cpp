@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <ostream>
 
 #include "tools/eval/evaluate.h"
 #include "tools/eval/layout.h"
@@ -21,6 +22,11 @@ constexpr PaperScores kReadme[] = {
     {"bedroom", 12.7, 16.9, 0.0178, 0.0233, 0.0179},
     {"classroom", 14.2, 18.0, 0.0108, 0.0133, 0.0125},
 };
+
+// Names the scene in test listings instead of dumping the struct's bytes.
+void PrintTo(const PaperScores& scores, std::ostream* out) {
+  *out << scores.scene;
+}
 
 class Lrg360 : public ::testing::TestWithParam<PaperScores> {};
 

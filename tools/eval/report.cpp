@@ -138,7 +138,7 @@ void writeReportJson(const std::string& path, const EvalReport& report) {
     std::ofstream file(temp, std::ios::binary);
     file << text;
     file.close();
-    if (!file) throw Error(temp + ": cannot write");
+    if (!file) throw Error(path + ": cannot write");
   });
 }
 
