@@ -1,4 +1,6 @@
 # pipeline/: pure computation on images and point clouds, one folder per stage.
 add_subdirectory(core)
+add_subdirectory(envlight)
 add_subdirectory(depth)
+add_subdirectory(insert)
 add_subdirectory(rnnet)

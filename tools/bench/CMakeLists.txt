@@ -10,3 +10,4 @@ function(rig_add_benchmark name)
 endfunction()
 
 # One line per benchmark program:
+rig_add_benchmark(envlight_bench SOURCES envlight_bench.cpp LIBS rig_envlight)

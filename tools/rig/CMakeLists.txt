@@ -6,5 +6,7 @@ add_executable(rig
 target_link_libraries(rig PRIVATE rig_cli rig_core)
 install(TARGETS rig RUNTIME DESTINATION bin)
 target_link_libraries(rig PRIVATE rig_eval)
+target_sources(rig PRIVATE cmd_light.cpp cmd_insert.cpp light_inputs.cpp)
+target_link_libraries(rig PRIVATE rig_envlight rig_insert)
 target_sources(rig PRIVATE cmd_depth.cpp)
 target_link_libraries(rig PRIVATE rig_depth)

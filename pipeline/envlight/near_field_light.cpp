@@ -1,0 +1,299 @@
+// The near-field light as flat arrays, and the per-map reprojection + z-buffer + fill.
+#include "pipeline/envlight/near_field_light.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "pipeline/core/error.h"
+#include "pipeline/envlight/fast_angles.h"
+#include "pipeline/envlight/nearest_fill.h"
+
+namespace rig::envlight {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Lights closer than this to the map point have no usable direction.
+constexpr float kMinLightDistanceSq = 1e-12f;
+
+std::string formatPoint(const Eigen::Vector3d& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
+  return text;
+}
+
+void requireMapSize(cv::Size size) {
+  if (size.width <= 0 || size.height <= 0 || size.width != 2 * size.height || size.width > 0xFFFF) {
+    throw Error("illumination map size " + std::to_string(size.width) + "x" +
+                std::to_string(size.height) +
+                " is not an equirect size (width must be twice the height, at most 65535)");
+  }
+}
+
+// The z-buffer: per texel the squared distance and index of the nearest light so far. Kept per
+// thread and reused, so a map costs no allocation or page faults after the first.
+struct ZBuffer {
+  int width = 0;
+  std::vector<float> distanceSq;
+  std::vector<uint32_t> owner;
+  std::vector<uint32_t> shown;    // after filling: the light each texel shows
+  std::vector<uint8_t> splatted;  // texel holds a splat rather than a direct landing
+  std::vector<float> splatOffsetSq;
+
+  void reset(int w, int h) {
+    width = w;
+    const size_t n = static_cast<size_t>(w) * h;
+    distanceSq.assign(n, std::numeric_limits<float>::infinity());
+    owner.assign(n, kNoTexel);
+  }
+  void offer(int32_t t, float d, uint32_t light) {
+    if (d < distanceSq[t]) {
+      distanceSq[t] = d;
+      owner[t] = light;
+    }
+  }
+  // offsetSq: squared distance in texels from the splat's centre to this texel.
+  void offerSplat(int32_t t, float d, float offsetSq, uint32_t light) {
+    // "Clearly nearer" = at most 90 % of the distance: a different, foreground surface.
+    constexpr float kForegroundRatioSq = 0.81f;
+    bool wins = owner[t] == kNoTexel || d < kForegroundRatioSq * distanceSq[t];
+    // Splats of one surface (similar distance) share texels by closeness of their centres,
+    // which keeps their union a Voronoi-like partition instead of favouring the nearer side.
+    if (!wins && splatted[t] && kForegroundRatioSq * d < distanceSq[t]) {
+      wins = offsetSq < splatOffsetSq[t];
+    }
+    if (wins) {
+      distanceSq[t] = d;
+      owner[t] = light;
+      splatted[t] = 1;
+      splatOffsetSq[t] = offsetSq;
+    }
+  }
+};
+
+int wrapColumn(int column, int width) {
+  column %= width;
+  return column < 0 ? column + width : column;
+}
+
+}  // namespace
+
+void requireLightInputs(const cv::Mat& linearRgb, const cv::Mat& depth) {
+  requireEquirect(linearRgb, "top image");
+  requireEquirect(depth, "depth map");
+  if (linearRgb.size() != depth.size()) {
+    throw Error("top image is " + std::to_string(linearRgb.cols) + "x" +
+                std::to_string(linearRgb.rows) + " but the depth map is " +
+                std::to_string(depth.cols) + "x" + std::to_string(depth.rows));
+  }
+  if (linearRgb.type() != CV_32FC3) throw Error("top image: expected linear float RGB");
+  if (depth.type() != CV_32FC1) throw Error("depth map: expected one float channel");
+}
+
+NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth)
+    : capture_(Equirect::of(depth)) {
+  requireLightInputs(linearRgb, depth);
+  depth_ = depth.clone();
+  const int w = depth.cols;
+  const int h = depth.rows;
+  std::vector<double> sinLon(w), cosLon(w);
+  for (int u = 0; u < w; ++u) {
+    sinLon[u] = std::sin(capture_.longitude(u));
+    cosLon[u] = std::cos(capture_.longitude(u));
+  }
+  const double rowAngle = kPi / h;
+  const double columnAngle = 2.0 * kPi / w;
+  const size_t reserve = static_cast<size_t>(w) * h;
+  for (auto* a : {&x_, &y_, &z_, &r_, &g_, &b_, &extentV_, &extentH_}) a->reserve(reserve);
+  for (int v = 0; v < h; ++v) {
+    const double lat = capture_.latitude(v);
+    const double sinLat = std::sin(lat);
+    const double cosLat = std::cos(lat);
+    const float* d = depth_.ptr<float>(v);
+    const auto* c = linearRgb.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < w; ++u) {
+      if (!(d[u] > 0.f) || !std::isfinite(d[u])) continue;
+      x_.push_back(static_cast<float>(d[u] * cosLat * sinLon[u]));
+      y_.push_back(static_cast<float>(d[u] * sinLat));
+      z_.push_back(static_cast<float>(d[u] * cosLat * cosLon[u]));
+      // A light of NaN or negative radiance would poison every map it wins a texel of.
+      const auto clean = [](float value) {
+        return std::isfinite(value) && value > 0.f ? value : 0.f;
+      };
+      r_.push_back(clean(c[u][0]));
+      g_.push_back(clean(c[u][1]));
+      b_.push_back(clean(c[u][2]));
+      extentV_.push_back(static_cast<float>(d[u] * rowAngle));
+      extentH_.push_back(static_cast<float>(d[u] * columnAngle * cosLat));
+    }
+  }
+  if (x_.empty()) throw Error("depth map: no valid depth (all pixels are 0, NaN or inf)");
+}
+
+void NearFieldLight::requireProbePoint(const Eigen::Vector3d& at,
+                                       double minDistanceFromCamera) const {
+  if (!at.allFinite()) throw Error("point " + formatPoint(at) + " is not finite");
+  const double distance = at.norm();
+  if (distance < minDistanceFromCamera || distance == 0.0) {
+    if (minDistanceFromCamera > 0.0) {
+      throw Error("point " + formatPoint(at) +
+                  " is at the camera centre, where the illumination map is the top image itself");
+    }
+    return;
+  }
+  const Eigen::Vector2d pixel = capture_.pixel(at);
+  const int u = wrapColumn(static_cast<int>(std::lround(pixel.x())), capture_.width);
+  const int v = std::clamp(static_cast<int>(std::lround(pixel.y())), 0, capture_.height - 1);
+  const float sceneDepth = depth_.at<float>(v, u);
+  // Where the depth is unknown there is no evidence of a wall, so the point is accepted.
+  if (sceneDepth > 0.f && std::isfinite(sceneDepth) && distance >= sceneDepth) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  " is inside the scene geometry: %.3f m from the camera, but the scene in that "
+                  "direction is %.3f m away",
+                  distance, static_cast<double>(sceneDepth));
+    throw Error("point " + formatPoint(at) + text);
+  }
+}
+
+const std::vector<uint32_t>& NearFieldLight::shownLights(const Eigen::Vector3d& at, cv::Size size,
+                                                         const MapOptions& options) const {
+  requireMapSize(size);
+  requireProbePoint(at, 0.0);
+  thread_local ZBuffer zbuffer;
+  const int w = size.width;
+  const int h = size.height;
+  zbuffer.reset(w, h);
+  const float ax = static_cast<float>(at.x());
+  const float ay = static_cast<float>(at.y());
+  const float az = static_cast<float>(at.z());
+  const float columnsPerRadian = static_cast<float>(w / (2.0 * kPi));
+  const float rowsPerRadian = static_cast<float>(h / kPi);
+  const float texelRowAngle = static_cast<float>(kPi / h);
+  const float texelColumnAngle = static_cast<float>(2.0 * kPi / w);
+  const int maxSplat = std::max(1, options.maxSplatTexels);
+
+  // Blocks: a branch-free, vectorisable pass computes where each light lands (texel, squared
+  // distance; for splats also the continuous position), then a scalar pass scatters into the
+  // z-buffer. Both walk the light arrays in order.
+  constexpr size_t kBlock = 512;
+  alignas(64) float landColumn[kBlock], landRow[kBlock], landDistanceSq[kBlock],
+      landHorizontal[kBlock];
+  alignas(64) int32_t landTexel[kBlock];
+  const float inf = std::numeric_limits<float>::infinity();
+  const auto land = [&](size_t start, size_t n) {
+    const float* px = x_.data() + start;
+    const float* py = y_.data() + start;
+    const float* pz = z_.data() + start;
+    for (size_t k = 0; k < n; ++k) {
+      const float dx = px[k] - ax;
+      const float dy = py[k] - ay;
+      const float dz = pz[k] - az;
+      const float horizontalSq = dx * dx + dz * dz;
+      const float horizontal = std::sqrt(horizontalSq);
+      const float column = (fastAtan2(dx, dz) + kPiF) * columnsPerRadian;
+      const float row = (fastLatitude(dy, horizontal) + 0.5f * kPiF) * rowsPerRadian;
+      // Truncation is floor here: both are >= 0. atan2 = +pi lands on column W, i.e. column 0.
+      int32_t c = static_cast<int32_t>(column);
+      c = c >= w ? c - w : c;
+      int32_t r = static_cast<int32_t>(row);
+      r = r < h ? r : h - 1;
+      landTexel[k] = r * w + c;
+      const float distanceSq = horizontalSq + dy * dy;
+      // A light on the map point has no direction: infinitely far, it never wins a texel.
+      landDistanceSq[k] = distanceSq > kMinLightDistanceSq ? distanceSq : inf;
+      landColumn[k] = column;
+      landRow[k] = row;
+      landHorizontal[k] = horizontal;
+    }
+  };
+  const size_t count = x_.size();
+  for (size_t start = 0; start < count; start += kBlock) {
+    const size_t n = std::min(kBlock, count - start);
+    land(start, n);
+    for (size_t k = 0; k < n; ++k) {
+      zbuffer.offer(landTexel[k], landDistanceSq[k], static_cast<uint32_t>(start + k));
+    }
+  }
+
+  // Splats go second and only fill around the direct landings: a texel some light landed in
+  // keeps it unless the splat is clearly nearer (a foreground surface seen through the gaps
+  // of its own magnified sampling). Letting overlapping footprints fight by distance alone
+  // would shift every slanted wall towards its nearer side.
+  if (options.splat) {
+    zbuffer.splatted.assign(zbuffer.owner.size(), 0);
+    zbuffer.splatOffsetSq.resize(zbuffer.owner.size());
+    for (size_t start = 0; start < count; start += kBlock) {
+      const size_t n = std::min(kBlock, count - start);
+      land(start, n);
+      for (size_t k = 0; k < n; ++k) {
+        const float distanceSq = landDistanceSq[k];
+        // Footprint of the light's source pixel seen from the map point, in texels; surface
+        // orientation is unknown, so the pixel is taken as facing the camera.
+        const float rows = extentV_[start + k] / (std::sqrt(distanceSq) * texelRowAngle);
+        const float columns =
+            extentH_[start + k] / (std::max(landHorizontal[k], 1e-6f) * texelColumnAngle);
+        if (!(rows > 1.f || columns > 1.f)) continue;
+        const uint32_t light = static_cast<uint32_t>(start + k);
+        const int rowSpan = std::min(maxSplat, std::max(1, static_cast<int>(std::ceil(rows))));
+        const int columnSpan =
+            std::min(maxSplat, std::max(1, static_cast<int>(std::ceil(columns))));
+        const int row0 = static_cast<int>(std::floor(landRow[k] - 0.5f * (rowSpan - 1)));
+        const int column0 = static_cast<int>(std::floor(landColumn[k] - 0.5f * (columnSpan - 1)));
+        for (int dr = 0; dr < rowSpan; ++dr) {
+          const int rr = row0 + dr;
+          if (rr < 0 || rr >= h) continue;
+          const float offsetRow = rr + 0.5f - landRow[k];
+          for (int dc = 0; dc < columnSpan; ++dc) {
+            const float offsetColumn = column0 + dc + 0.5f - landColumn[k];
+            zbuffer.offerSplat(rr * w + wrapColumn(column0 + dc, w), distanceSq,
+                               offsetRow * offsetRow + offsetColumn * offsetColumn, light);
+          }
+        }
+      }
+    }
+  }
+
+  nearestFilledTexel(zbuffer.owner, w, h, zbuffer.shown);
+  // Every texel has a nearest filled one unless no light lies away from the map point (a scene
+  // collapsed onto it); those texels show no light (black).
+  for (uint32_t& t : zbuffer.shown) {
+    if (t != kNoTexel) t = zbuffer.owner[t];
+  }
+  return zbuffer.shown;
+}
+
+cv::Mat NearFieldLight::nearestLightIndex(const Eigen::Vector3d& at, cv::Size size,
+                                          const MapOptions& options) const {
+  const std::vector<uint32_t>& shown = shownLights(at, size, options);
+  cv::Mat index(size, CV_32S);
+  auto* out = index.ptr<int32_t>();
+  for (size_t t = 0; t < shown.size(); ++t) {
+    out[t] = shown[t] == kNoTexel ? -1 : static_cast<int32_t>(shown[t]);
+  }
+  return index;
+}
+
+cv::Mat NearFieldLight::illuminationMap(const Eigen::Vector3d& at, cv::Size size,
+                                        const MapOptions& options) const {
+  cv::Mat map;
+  illuminationMap(at, size, map, options);
+  return map;
+}
+
+void NearFieldLight::illuminationMap(const Eigen::Vector3d& at, cv::Size size, cv::Mat& map,
+                                     const MapOptions& options) const {
+  const std::vector<uint32_t>& shown = shownLights(at, size, options);
+  map.create(size, CV_32FC3);
+  auto* out = map.ptr<cv::Vec3f>();
+  for (size_t t = 0; t < shown.size(); ++t) {
+    const uint32_t i = shown[t];
+    out[t] = i == kNoTexel ? cv::Vec3f(0.f, 0.f, 0.f) : cv::Vec3f(r_[i], g_[i], b_[i]);
+  }
+}
+
+}  // namespace rig::envlight

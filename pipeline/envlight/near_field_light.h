@@ -1,0 +1,78 @@
+// The near-field environment light: every valid capture pixel as a point light, and the
+// illumination map it casts at any 3D point (reprojection, nearest-light z-buffer, nearest fill).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "pipeline/core/equirect.h"
+
+namespace rig::envlight {
+
+struct MapOptions {
+  // A light also covers the texels its source pixel's footprint spans as seen from the map
+  // point (when that is larger than one texel), instead of one texel. Fewer holes where the map
+  // point is nearer the surface than the camera was.
+  bool splat = false;
+  // Cap on the splat footprint, in texels per side, so a light right next to the map point
+  // cannot cost a whole map.
+  int maxSplatTexels = 9;
+};
+
+// Built once per capture and reused for many maps: the point cloud is kept as flat arrays in
+// capture order so the per-map pass reads memory linearly.
+class NearFieldLight {
+ public:
+  // linearRgb: CV_32FC3 linear radiance of the top image; depth: CV_32F radial metres of the same
+  // W = 2H size, 0 or non-finite = no light there. Throws rig::Error for mismatched sizes, a
+  // non-2:1 image, or a depth map without a single valid pixel.
+  NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth);
+
+  // Throws rig::Error unless `at` is finite, at least `minDistanceFromCamera` metres from the
+  // camera centre and in free space: nearer the camera than the scene depth in its direction
+  // (a point behind a wall sees the back of the wall, which the capture never saw).
+  void requireProbePoint(const Eigen::Vector3d& at, double minDistanceFromCamera) const;
+
+  // The illumination map (linear RGB, CV_32FC3, `size` must be W = 2H) at `at`. Checks `at` with
+  // requireProbePoint(at, 0): the camera centre itself is allowed and reproduces the capture.
+  // Every texel is filled; no NaN or inf is ever produced.
+  cv::Mat illuminationMap(const Eigen::Vector3d& at, cv::Size size,
+                          const MapOptions& options = {}) const;
+  // The same into `map`, reusing its storage when it already has that size and type: with the
+  // per-thread scratch buffers inside, repeated maps then allocate nothing.
+  void illuminationMap(const Eigen::Vector3d& at, cv::Size size, cv::Mat& map,
+                       const MapOptions& options = {}) const;
+
+  // For every texel of a map, the index of the light it shows (after filling), CV_32S. The
+  // building block of illuminationMap(), exposed for tests and for callers that want the
+  // light positions rather than colours.
+  cv::Mat nearestLightIndex(const Eigen::Vector3d& at, cv::Size size,
+                            const MapOptions& options = {}) const;
+
+  size_t lightCount() const { return x_.size(); }
+  Eigen::Vector3f lightPosition(size_t i) const { return {x_[i], y_[i], z_[i]}; }
+  Eigen::Vector3f lightColor(size_t i) const { return {r_[i], g_[i], b_[i]}; }
+  const cv::Mat& depth() const { return depth_; }
+
+ private:
+  // Leaves, per texel of `size`, the index of the light shown (after filling) in a per-thread
+  // buffer and returns it.
+  const std::vector<uint32_t>& shownLights(const Eigen::Vector3d& at, cv::Size size,
+                                           const MapOptions& options) const;
+
+  Equirect capture_;
+  cv::Mat depth_;
+  // Structure of arrays: positions, colours, and the metric size of each light's source pixel
+  // (vertical, horizontal), used by the splat option.
+  std::vector<float> x_, y_, z_;
+  std::vector<float> r_, g_, b_;
+  std::vector<float> extentV_, extentH_;
+};
+
+// Validates the pair used to build a light and prints nothing: the same checks as the
+// constructor, for commands that want to fail before heavy work.
+void requireLightInputs(const cv::Mat& linearRgb, const cv::Mat& depth);
+
+}  // namespace rig::envlight
