@@ -16,11 +16,13 @@ struct DepthScores {
   long pixels = 0;        // ground-truth pixels evaluated
 };
 
-// pred, gt: CV_32F radial depth in metres, 0 (or non-finite) = none. Same size required.
+// pred, gt: CV_32F radial depth in metres, 0 (or negative, or non-finite) = none. Same size
+// required. RMSE also counts a hole as d = 0 (its error is d*); a hole is never within 1.25.
 DepthScores depthScores(const cv::Mat& pred, const cv::Mat& gt, Region region);
 
 // pred, gt: CV_32FC3 normals; pixels where gt is (0,0,0) or non-finite are skipped; pred is
-// normalised first (a zero prediction counts as 90 degrees). Mean angle in degrees.
+// normalised first (a zero or non-finite prediction counts as 90 degrees). Mean angle in
+// degrees. Throws rig::Error if the region has no valid ground-truth normal.
 double normalMaeDegrees(const cv::Mat& pred, const cv::Mat& gt, Region region);
 
 // pred, gt: CV_8UC3 sRGB PNG values (or CV_32FC3 in [0,1]); s = sum(p g)/sum(p^2) over the
