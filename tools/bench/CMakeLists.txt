@@ -11,3 +11,4 @@ endfunction()
 
 # One line per benchmark program:
 rig_add_benchmark(envlight_bench SOURCES envlight_bench.cpp LIBS rig_envlight)
+rig_add_benchmark(depth_bench SOURCES depth_bench.cpp ../../tests/depth/synthetic_pair.cpp LIBS rig_depth)
