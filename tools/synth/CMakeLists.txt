@@ -1,0 +1,14 @@
+# rig_synth: the deterministic synthetic room renderer behind `rig synth` (linked by tests too).
+add_library(rig_synth
+  bvh.cpp
+  fisheye.cpp
+  lightmap.cpp
+  material.cpp
+  noise.cpp
+  primitive.cpp
+  renderer.cpp
+  room_generator.cpp
+  scene.cpp
+  synth.cpp
+)
+target_link_libraries(rig_synth PUBLIC rig_core Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,402 @@
+// Procedural diffuse materials: pattern functions and colour palettes.
+#include "tools/synth/material.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "pipeline/core/color.h"
+#include "tools/synth/noise.h"
+
+namespace rig::synth {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Rgb8 = std::array<int, 3>;
+
+Eigen::Vector3d linear(const Rgb8& c) {
+  return {srgbToLinear(c[0] / 255.f), srgbToLinear(c[1] / 255.f), srgbToLinear(c[2] / 255.f)};
+}
+
+double smoothstep(double edge0, double edge1, double x) {
+  const double t = std::clamp((x - edge0) / (edge1 - edge0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+double fract(double x) {
+  return x - std::floor(x);
+}
+
+Eigen::Vector3d mixColour(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t) {
+  return a + (b - a) * t;
+}
+
+// Distance (in units of the period) from x to the nearest multiple of the period.
+double distanceToLine(double x) {
+  return std::fabs(fract(x + 0.5) - 0.5);
+}
+
+uint32_t cell(double x) {
+  return static_cast<uint32_t>(static_cast<int32_t>(std::floor(x)));
+}
+
+Eigen::Vector3d paint(const Material& m, const Eigen::Vector3d& p) {
+  const double n = fractalNoise(p * 6.0, m.seed, 3);
+  return m.base * (0.94 + 0.12 * n);
+}
+
+Eigen::Vector3d wood(const Material& m, const Eigen::Vector3d& p) {
+  // Rings around an axis parallel to x, off the piece so the rings show as curved bands.
+  const Eigen::Vector3d q(p.x(), p.y() + 0.31, p.z() + 0.17);
+  const double warp = fractalNoise({q.x() * 0.8, q.y() * 4.0, q.z() * 4.0}, m.seed, 3);
+  const double rings = fract(std::hypot(q.y(), q.z()) / m.scale + 2.0 * warp);
+  const double band = smoothstep(0.55, 0.95, rings);
+  const double grain = fractalNoise({q.x() * 3.0, q.y() * 90.0, q.z() * 90.0}, m.seed + 7, 2);
+  return mixColour(m.base, m.accent, 0.75 * band) * (0.88 + 0.24 * grain);
+}
+
+Eigen::Vector3d planks(const Material& m, const Eigen::Vector2d& f) {
+  const double width = m.scale, length = 6.0 * m.scale + 0.6;
+  const double row = f.y() / width;
+  const uint32_t rowId = cell(row);
+  const double along = f.x() / length + hashUnit(rowId, m.seed);
+  const uint32_t boardId = cell(along);
+  const double tint = 0.8 + 0.4 * hashUnit(rowId, boardId, m.seed, 1);
+  const double grainNoise =
+      fractalNoise({f.x() * 1.5, f.y() * 25.0, rowId * 3.1 + boardId * 1.7}, m.seed, 3);
+  const double streaks = 0.5 + 0.5 * std::sin(f.y() * 180.0 + 10.0 * grainNoise);
+  Eigen::Vector3d colour = mixColour(m.base, m.accent, 0.5 * streaks * grainNoise + 0.2);
+  // Joints: ~3 mm dark lines between boards, soft so they do not alias.
+  const double jointAcross = distanceToLine(row) * width;
+  const double jointAlong = distanceToLine(along) * length;
+  const double joint =
+      1.0 - std::min(smoothstep(0.0, 0.003, jointAcross), smoothstep(0.0, 0.003, jointAlong));
+  return colour * tint * (1.0 - 0.55 * joint);
+}
+
+Eigen::Vector3d tiles(const Material& m, const Eigen::Vector2d& f) {
+  const double size = m.scale;
+  const double gu = distanceToLine(f.x() / size) * size, gv = distanceToLine(f.y() / size) * size;
+  const double grout = 1.0 - smoothstep(0.003, 0.006, std::min(gu, gv));
+  const double tint = 0.9 + 0.2 * hashUnit(cell(f.x() / size), cell(f.y() / size), m.seed);
+  const double mottle = fractalNoise({f.x() * 12.0, f.y() * 12.0, 0.5}, m.seed, 3);
+  const Eigen::Vector3d tile = m.base * tint * (0.93 + 0.14 * mottle);
+  return mixColour(tile, m.accent, grout);
+}
+
+Eigen::Vector3d fabric(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f) {
+  const double period = m.scale;
+  const double warp = 0.5 + 0.5 * std::sin(2.0 * kPi * f.x() / period);
+  const double weft = 0.5 + 0.5 * std::sin(2.0 * kPi * f.y() / period);
+  const bool over = (cell(f.x() / period) + cell(f.y() / period)) % 2 == 0;
+  const double weave = over ? warp : weft;
+  const double slub = fractalNoise(p * 15.0, m.seed, 3);
+  const double heather = fractalNoise(p * 60.0, m.seed + 3, 2);
+  const Eigen::Vector3d colour = mixColour(m.base, m.accent, 0.25 * heather);
+  return colour * (0.8 + 0.15 * weave + 0.2 * (slub - 0.5));
+}
+
+Eigen::Vector3d stripes(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f) {
+  const double x = fract(f.x() / m.scale);
+  const double band = smoothstep(0.0, 0.02, x) * (1.0 - smoothstep(0.38, 0.40, x));
+  const double thin = 1.0 - smoothstep(0.0, 0.012, std::fabs(x - 0.7));
+  const Eigen::Vector3d colour =
+      mixColour(mixColour(m.base, m.accent, band), m.accent * 0.7 + m.base * 0.3, thin);
+  return colour * (0.95 + 0.1 * fractalNoise(p * 5.0, m.seed, 2));
+}
+
+Eigen::Vector3d checkers(const Material& m, const Eigen::Vector2d& f) {
+  const double x = f.x() / m.scale, y = f.y() / m.scale;
+  const double edge = std::min(distanceToLine(x), distanceToLine(y)) * m.scale;
+  const bool odd = (cell(x) + cell(y)) % 2 == 1;
+  const double soft = smoothstep(0.0, 0.003, edge);
+  const Eigen::Vector3d mid = 0.5 * (m.base + m.accent);
+  return mixColour(mid, odd ? m.accent : m.base, soft);
+}
+
+Eigen::Vector3d wallpaper(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f) {
+  const double x = fract(f.x() / m.scale) - 0.5, y = fract(f.y() / (1.4 * m.scale)) - 0.5;
+  const double diamond = std::fabs(x) + std::fabs(y) * 0.9;
+  const double ring = 1.0 - smoothstep(0.015, 0.03, std::fabs(diamond - 0.32));
+  const double dot = 1.0 - smoothstep(0.06, 0.08, std::hypot(x, y));
+  const double corner =
+      1.0 - smoothstep(0.05, 0.07, std::hypot(0.5 - std::fabs(x), 0.5 - std::fabs(y)));
+  const double motif = std::max({ring, dot, corner * 0.8});
+  return mixColour(m.base, m.accent, motif) * (0.95 + 0.1 * fractalNoise(p * 4.0, m.seed, 2));
+}
+
+Eigen::Vector3d marble(const Material& m, const Eigen::Vector3d& p) {
+  const double turbulence = fractalNoise(p * (2.0 / m.scale), m.seed, 5);
+  const double t = std::sin((p.x() + 0.6 * p.y() + 0.3 * p.z()) / m.scale * 3.0 + 8.0 * turbulence);
+  const double vein = std::pow(1.0 - std::fabs(t), 6.0);
+  const double cloud = fractalNoise(p * 3.0, m.seed + 5, 3);
+  return mixColour(m.base * (0.92 + 0.1 * cloud), m.accent, 0.8 * vein);
+}
+
+Eigen::Vector3d carpet(const Material& m, const Eigen::Vector3d& p) {
+  const double pile = fractalNoise(p * 40.0, m.seed, 3);
+  const double fleck = smoothstep(0.62, 0.72, fractalNoise(p * 25.0, m.seed + 9, 2));
+  return mixColour(m.base * (0.75 + 0.5 * pile), m.accent, 0.6 * fleck);
+}
+
+Eigen::Vector3d board(const Material& m, const Eigen::Vector3d& p) {
+  // Board coordinates: inner corner (i, j) at (i * S, j * S); the primitive is centred on the
+  // corner grid, so shift the local point back to that origin.
+  const double s = m.scale;
+  const double x = p.x() + 0.5 * (m.boardColumns - 1) * s;
+  const double y = p.y() + 0.5 * (m.boardRows - 1) * s;
+  const Eigen::Vector3d white = Eigen::Vector3d::Constant(0.8);
+  const Eigen::Vector3d black = Eigen::Vector3d::Constant(0.03);
+  if (x < -s || y < -s || x > m.boardColumns * s || y > m.boardRows * s) return white;
+  const bool dark = (cell(x / s) + cell(y / s)) % 2 == 0;
+  return dark ? black : white;
+}
+
+template <size_t N>
+const Rgb8& pick(std::mt19937& rng, const std::array<Rgb8, N>& palette) {
+  return palette[uniformInt(rng, 0, static_cast<int>(N) - 1)];
+}
+
+const std::array<Rgb8, 14> kWallPaints = {{{240, 236, 226},
+                                           {245, 240, 230},
+                                           {222, 205, 180},
+                                           {200, 200, 198},
+                                           {178, 190, 165},
+                                           {180, 198, 214},
+                                           {200, 130, 100},
+                                           {225, 200, 140},
+                                           {200, 190, 215},
+                                           {190, 220, 200},
+                                           {70, 105, 110},
+                                           {110, 110, 118},
+                                           {230, 215, 200},
+                                           {160, 175, 190}}};
+const std::array<std::array<Rgb8, 2>, 7> kWoods = {{{{{190, 150, 100}, {150, 105, 65}}},
+                                                    {{{110, 75, 50}, {75, 48, 30}}},
+                                                    {{{165, 95, 65}, {120, 60, 40}}},
+                                                    {{{220, 190, 140}, {185, 145, 95}}},
+                                                    {{{210, 195, 170}, {170, 150, 120}}},
+                                                    {{{80, 58, 45}, {50, 34, 25}}},
+                                                    {{{200, 160, 120}, {160, 110, 80}}}}};
+const std::array<Rgb8, 12> kFabrics = {{{130, 130, 135},
+                                        {40, 50, 90},
+                                        {200, 150, 50},
+                                        {120, 35, 50},
+                                        {40, 120, 120},
+                                        {230, 220, 200},
+                                        {110, 115, 60},
+                                        {170, 80, 45},
+                                        {210, 160, 160},
+                                        {60, 60, 65},
+                                        {90, 130, 170},
+                                        {180, 170, 150}}};
+const std::array<std::array<Rgb8, 2>, 8> kTiles = {{{{{235, 235, 232}, {170, 168, 160}}},
+                                                    {{{150, 150, 150}, {95, 95, 95}}},
+                                                    {{{70, 110, 160}, {215, 215, 215}}},
+                                                    {{{230, 215, 185}, {160, 150, 130}}},
+                                                    {{{180, 95, 60}, {200, 190, 170}}},
+                                                    {{{45, 45, 48}, {190, 190, 190}}},
+                                                    {{{90, 140, 110}, {225, 225, 225}}},
+                                                    {{{200, 190, 175}, {120, 115, 105}}}}};
+const std::array<Rgb8, 10> kBright = {{{200, 60, 50},
+                                       {230, 180, 40},
+                                       {60, 120, 190},
+                                       {70, 160, 90},
+                                       {240, 240, 235},
+                                       {30, 30, 35},
+                                       {150, 80, 160},
+                                       {230, 120, 60},
+                                       {100, 190, 200},
+                                       {210, 200, 180}}};
+
+Material make(const std::string& name, Pattern pattern, const Eigen::Vector3d& base,
+              const Eigen::Vector3d& accent, double scale, std::mt19937& rng) {
+  Material m;
+  m.name = name;
+  m.pattern = pattern;
+  m.base = base.cwiseMin(0.9);
+  m.accent = accent.cwiseMin(0.9);
+  m.scale = scale;
+  m.seed = static_cast<uint32_t>(rng());
+  return m;
+}
+
+}  // namespace
+
+const char* patternName(Pattern pattern) {
+  switch (pattern) {
+    case Pattern::Paint:
+      return "paint";
+    case Pattern::Wood:
+      return "wood";
+    case Pattern::Planks:
+      return "planks";
+    case Pattern::Tiles:
+      return "tiles";
+    case Pattern::Fabric:
+      return "fabric";
+    case Pattern::Stripes:
+      return "stripes";
+    case Pattern::Checkers:
+      return "checkers";
+    case Pattern::Wallpaper:
+      return "wallpaper";
+    case Pattern::Marble:
+      return "marble";
+    case Pattern::Carpet:
+      return "carpet";
+    case Pattern::Board:
+      return "checkerboard";
+  }
+  return "unknown";
+}
+
+Eigen::Vector3d albedo(const Material& m, const Eigen::Vector3d& local,
+                       const Eigen::Vector2d& face) {
+  Eigen::Vector3d a = m.base;
+  switch (m.pattern) {
+    case Pattern::Paint:
+      a = paint(m, local);
+      break;
+    case Pattern::Wood:
+      a = wood(m, local);
+      break;
+    case Pattern::Planks:
+      a = planks(m, face);
+      break;
+    case Pattern::Tiles:
+      a = tiles(m, face);
+      break;
+    case Pattern::Fabric:
+      a = fabric(m, local, face);
+      break;
+    case Pattern::Stripes:
+      a = stripes(m, local, face);
+      break;
+    case Pattern::Checkers:
+      a = checkers(m, face);
+      break;
+    case Pattern::Wallpaper:
+      a = wallpaper(m, local, face);
+      break;
+    case Pattern::Marble:
+      a = marble(m, local);
+      break;
+    case Pattern::Carpet:
+      a = carpet(m, local);
+      break;
+    case Pattern::Board:
+      a = board(m, local);
+      break;
+  }
+  return a.cwiseMax(0.0).cwiseMin(0.95);
+}
+
+double uniform(std::mt19937& rng, double low, double high) {
+  const double unit = static_cast<double>(rng()) * (1.0 / 4294967296.0);
+  return low + (high - low) * unit;
+}
+
+int uniformInt(std::mt19937& rng, int low, int high) {
+  const auto span = static_cast<uint32_t>(high - low + 1);
+  return low + static_cast<int>(rng() % span);
+}
+
+Material randomWallMaterial(std::mt19937& rng) {
+  const Eigen::Vector3d paintColour = linear(pick(rng, kWallPaints));
+  const double choice = uniform(rng);
+  if (choice < 0.45) return make("wall paint", Pattern::Paint, paintColour, paintColour, 1, rng);
+  const Eigen::Vector3d other = linear(pick(rng, kWallPaints));
+  if (choice < 0.65) {
+    return make("wall stripes", Pattern::Stripes, paintColour, other, uniform(rng, 0.12, 0.35),
+                rng);
+  }
+  if (choice < 0.85) {
+    return make("wallpaper", Pattern::Wallpaper, paintColour, other, uniform(rng, 0.12, 0.3), rng);
+  }
+  const auto& tile = kTiles[uniformInt(rng, 0, static_cast<int>(kTiles.size()) - 1)];
+  return make("wall tiles", Pattern::Tiles, linear(tile[0]), linear(tile[1]),
+              uniform(rng, 0.1, 0.3), rng);
+}
+
+Material randomFloorMaterial(std::mt19937& rng) {
+  const double choice = uniform(rng);
+  if (choice < 0.4) {
+    const auto& w = kWoods[uniformInt(rng, 0, static_cast<int>(kWoods.size()) - 1)];
+    return make("floor planks", Pattern::Planks, linear(w[0]), linear(w[1]),
+                uniform(rng, 0.1, 0.22), rng);
+  }
+  if (choice < 0.7) {
+    const auto& tile = kTiles[uniformInt(rng, 0, static_cast<int>(kTiles.size()) - 1)];
+    return make("floor tiles", Pattern::Tiles, linear(tile[0]), linear(tile[1]),
+                uniform(rng, 0.25, 0.6), rng);
+  }
+  if (choice < 0.85) {
+    return make("carpet", Pattern::Carpet, linear(pick(rng, kFabrics)), linear(pick(rng, kFabrics)),
+                1, rng);
+  }
+  const Eigen::Vector3d a = linear(pick(rng, kWallPaints));
+  return make("marble floor", Pattern::Marble, a, a * 0.5, uniform(rng, 0.3, 0.8), rng);
+}
+
+Material randomCeilingMaterial(std::mt19937& rng) {
+  if (uniform(rng) < 0.15) {
+    const auto& w = kWoods[uniformInt(rng, 0, static_cast<int>(kWoods.size()) - 1)];
+    return make("ceiling boards", Pattern::Planks, linear(w[0]), linear(w[1]),
+                uniform(rng, 0.1, 0.2), rng);
+  }
+  const double grey = uniform(rng, 0.7, 0.85);
+  return make("ceiling paint", Pattern::Paint, Eigen::Vector3d(grey, grey, grey * 0.97),
+              Eigen::Vector3d::Constant(grey), 1, rng);
+}
+
+Material randomWoodMaterial(std::mt19937& rng) {
+  const auto& w = kWoods[uniformInt(rng, 0, static_cast<int>(kWoods.size()) - 1)];
+  return make("wood", Pattern::Wood, linear(w[0]), linear(w[1]), uniform(rng, 0.008, 0.025), rng);
+}
+
+Material randomFabricMaterial(std::mt19937& rng) {
+  const Eigen::Vector3d base = linear(pick(rng, kFabrics));
+  if (uniform(rng) < 0.2) {
+    return make("fabric checks", Pattern::Checkers, base, linear(pick(rng, kFabrics)),
+                uniform(rng, 0.05, 0.15), rng);
+  }
+  return make("fabric", Pattern::Fabric, base, linear(pick(rng, kFabrics)),
+              uniform(rng, 0.008, 0.016), rng);
+}
+
+Material randomPaintedMaterial(std::mt19937& rng) {
+  const double choice = uniform(rng);
+  const Eigen::Vector3d base = linear(pick(rng, choice < 0.5 ? kWallPaints : kWallPaints));
+  if (choice < 0.25) {
+    return make("marble", Pattern::Marble, base, base * 0.4, uniform(rng, 0.1, 0.3), rng);
+  }
+  return make("painted", Pattern::Paint, base, base, 1, rng);
+}
+
+Material randomDecorMaterial(std::mt19937& rng) {
+  const Eigen::Vector3d a = linear(pick(rng, kBright)), b = linear(pick(rng, kBright));
+  switch (uniformInt(rng, 0, 3)) {
+    case 0:
+      return make("decor stripes", Pattern::Stripes, a, b, uniform(rng, 0.03, 0.1), rng);
+    case 1:
+      return make("decor checkers", Pattern::Checkers, a, b, uniform(rng, 0.03, 0.08), rng);
+    case 2:
+      return make("decor marble", Pattern::Marble, a, b, uniform(rng, 0.05, 0.2), rng);
+    default:
+      return make("decor paint", Pattern::Paint, a, a, 1, rng);
+  }
+}
+
+Material plainMaterial(const std::string& name, const Eigen::Vector3d& colour) {
+  Material m;
+  m.name = name;
+  m.pattern = Pattern::Paint;
+  m.base = colour;
+  m.accent = colour;
+  return m;
+}
+
+}  // namespace rig::synth

@@ -1,0 +1,58 @@
+// Procedural diffuse materials of `rig synth`: albedo evaluated analytically at a surface point.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace rig::synth {
+
+enum class Pattern {
+  Paint,      // subtle value-noise variation of one colour
+  Wood,       // rings around the local x axis, grain noise
+  Planks,     // floor boards: per-board tint, grain along the board, dark joints
+  Tiles,      // square tiles with grout, per-tile tint
+  Fabric,     // two-thread weave with slub noise
+  Stripes,    // wallpaper stripes
+  Checkers,   // two-colour checkers
+  Wallpaper,  // repeating diamond-and-dot motif
+  Marble,     // veined turbulence
+  Carpet,     // speckled fibres
+  Board,      // calibration checkerboard (see CalibrationBoard in synth.h)
+};
+
+const char* patternName(Pattern pattern);
+
+struct Material {
+  std::string name;
+  Pattern pattern = Pattern::Paint;
+  Eigen::Vector3d base{0.7, 0.7, 0.7};    // main colour, linear albedo
+  Eigen::Vector3d accent{0.5, 0.5, 0.5};  // second colour (grout, stripes, veins, rings)
+  double scale = 0.2;                     // pattern period in metres
+  uint32_t seed = 0;
+  // Board only: inner-corner grid and square size; board coordinates are the local point.
+  int boardColumns = 0, boardRows = 0;
+};
+
+// Linear albedo in [0, 1]. `local` is the point in the primitive's local frame (solid patterns
+// such as wood and marble), `face` the point on the face in metres (2D patterns such as tiles).
+Eigen::Vector3d albedo(const Material& material, const Eigen::Vector3d& local,
+                       const Eigen::Vector2d& face);
+
+// Material factories drawing colours from realistic palettes.
+Material randomWallMaterial(std::mt19937& rng);
+Material randomFloorMaterial(std::mt19937& rng);
+Material randomCeilingMaterial(std::mt19937& rng);
+Material randomWoodMaterial(std::mt19937& rng);
+Material randomFabricMaterial(std::mt19937& rng);
+Material randomPaintedMaterial(std::mt19937& rng);
+Material randomDecorMaterial(std::mt19937& rng);  // any pattern, bright colours
+Material plainMaterial(const std::string& name, const Eigen::Vector3d& colour);
+
+// Portable uniform numbers from the engine (std distributions differ between libraries).
+double uniform(std::mt19937& rng, double low = 0.0, double high = 1.0);
+int uniformInt(std::mt19937& rng, int low, int high);  // inclusive
+
+}  // namespace rig::synth
