@@ -1,0 +1,108 @@
+// Tests of the `rig eval` command line: help, exit codes, one-line errors, the JSON file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/image_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RigRun {
+  int exitCode = -1;
+  std::string output;  // stdout and stderr together
+};
+
+const std::string kRig = std::string(RIG_BINARY_DIR) + "/tools/rig/rig";
+
+RigRun runRig(const std::string& arguments) {
+  RigRun run;
+  FILE* pipe = ::popen((kRig + " " + arguments + " 2>&1").c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 512> buffer;
+  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+    run.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+class EvalCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kRig)) GTEST_SKIP() << kRig << " is not built";
+    root_ = fs::temp_directory_path() /
+            ("rig_eval_cli_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "gt");
+    fs::create_directories(root_ / "pred");
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  std::string path(const std::string& name) const { return (root_ / name).string(); }
+  fs::path root_;
+};
+
+cv::Mat depth(int height, float scale) {
+  cv::Mat map(height, 2 * height, CV_32FC1);
+  for (int v = 0; v < map.rows; ++v)
+    for (int u = 0; u < map.cols; ++u) map.at<float>(v, u) = scale * (1.f + 0.01f * (u + v));
+  return map;
+}
+
+TEST_F(EvalCli, HelpNamesEveryOption) {
+  const RigRun run = runRig("eval --help");
+  EXPECT_EQ(run.exitCode, 0);
+  for (const char* option :
+       {"--gt", "--pred", "--json", "--depth ", "--normal ", "--reflectance ", "--light ",
+        "--depth-gt", "--normal-gt", "--reflectance-gt", "--light-gt", "--help"}) {
+    EXPECT_NE(run.output.find(option), std::string::npos) << option << " missing from\n"
+                                                          << run.output;
+  }
+}
+
+TEST_F(EvalCli, BadCommandLinesExitTwoWithOneLine) {
+  for (const std::string arguments :
+       {"eval", "eval --bogus", "eval --gt", "eval --gt . --light a.exr"}) {
+    const RigRun run = runRig(arguments);
+    EXPECT_EQ(run.exitCode, 2) << arguments << ": " << run.output;
+    EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  }
+}
+
+TEST_F(EvalCli, ScoresDepthAndWritesJson) {
+  rig::writeExr(path("gt/depth.exr"), depth(16, 1.f));
+  rig::writeExr(path("pred/depth.exr"), depth(16, 1.1f));
+  const RigRun run = runRig("eval --gt " + path("gt") + " --pred " + path("pred") + " --json " +
+                            path("scores.json"));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NE(run.output.find("depth AbsRel"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("0.1000"), std::string::npos) << run.output;
+  std::ifstream file(path("scores.json"));
+  const nlohmann::json json = nlohmann::json::parse(file);
+  EXPECT_NEAR(json["depth"]["mid"]["abs_rel"].get<double>(), 0.1, 1e-6);
+}
+
+TEST_F(EvalCli, SizeMismatchFailsWithOneLineAndNoJson) {
+  rig::writeExr(path("gt/depth.exr"), depth(16, 1.f));
+  rig::writeExr(path("pred/depth.exr"), depth(8, 1.f));
+  const RigRun run = runRig("eval --gt " + path("gt") + " --pred " + path("pred") + " --json " +
+                            path("scores.json"));
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  EXPECT_NE(run.output.find("16x8"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("32x16"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(path("scores.json")));
+  // Nothing half-written either: the folder holds only what the test made.
+  EXPECT_EQ(std::distance(fs::directory_iterator(root_), fs::directory_iterator()), 2);
+}
+
+}  // namespace
