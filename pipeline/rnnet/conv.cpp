@@ -29,10 +29,18 @@ std::vector<T> padInput(const std::vector<T>& in, int h, int w, int c, int pad, 
         continue;
       }
       const T* src = in.data() + static_cast<size_t>(y) * w * c;
+      if (pad <= w) {  // left wrap, the row itself, right wrap
+        const size_t padElements = static_cast<size_t>(pad) * c, rowIn = static_cast<size_t>(w) * c;
+        std::memcpy(row, src + rowIn - padElements, sizeof(T) * padElements);
+        std::memcpy(row + padElements, src, sizeof(T) * rowIn);
+        std::memcpy(row + padElements + rowIn, src, sizeof(T) * padElements);
+        continue;
+      }
       for (int px = 0; px < pw; ++px) {
         int x = (px - pad) % w;
         if (x < 0) x += w;
-        std::memcpy(row + static_cast<size_t>(px) * c, src + static_cast<size_t>(x) * c, sizeof(T) * c);
+        std::memcpy(row + static_cast<size_t>(px) * c, src + static_cast<size_t>(x) * c,
+                    sizeof(T) * c);
       }
     }
   });
@@ -47,7 +55,8 @@ void gatherPatches(const T* padded, int paddedWidth, int c, const Node& n, int o
   for (int ox = 0; ox < ow; ++ox) {
     T* dst = patches + ox * stride;
     for (int ky = 0; ky < n.k; ++ky) {
-      const T* src = padded + (static_cast<size_t>(oy * n.stride + ky) * paddedWidth + ox * n.stride) * c;
+      const T* src =
+          padded + (static_cast<size_t>(oy * n.stride + ky) * paddedWidth + ox * n.stride) * c;
       std::memcpy(dst + ky * run, src, sizeof(T) * run);
     }
   }
@@ -61,7 +70,8 @@ FloatConvPlan planFloatConv(const Node& n) {
   plan.weightByDepth.resize(static_cast<size_t>(depth) * n.cout);
   for (int o = 0; o < n.cout; ++o)
     for (int d = 0; d < depth; ++d)
-      plan.weightByDepth[static_cast<size_t>(d) * n.cout + o] = n.weight[static_cast<size_t>(o) * depth + d];
+      plan.weightByDepth[static_cast<size_t>(d) * n.cout + o] =
+          n.weight[static_cast<size_t>(o) * depth + d];
   return plan;
 }
 
@@ -69,12 +79,14 @@ Tensor convFloat(const Tensor& in, const Node& n, const FloatConvPlan& plan, Thr
   const int oh = windowOutputExtent(in.height, n.k, n.stride, n.pad);
   const int ow = windowOutputExtent(in.width, n.k, n.stride, n.pad);
   const int depth = n.k * n.k * n.cin, cout = n.cout;
-  const std::vector<float> padded = padInput(in.f, in.height, in.width, in.channels, n.pad, 0.0f, pool);
+  const std::vector<float> padded =
+      padInput(in.f, in.height, in.width, in.channels, n.pad, 0.0f, pool);
   Tensor out = Tensor::makeFloat(oh, ow, cout);
   pool.parallelFor(oh, [&](int y0, int y1) {
     std::vector<float> patches(static_cast<size_t>(ow) * depth);
     for (int oy = y0; oy < y1; ++oy) {
-      gatherPatches(padded.data(), in.width + 2 * n.pad, in.channels, n, oy, ow, depth, patches.data());
+      gatherPatches(padded.data(), in.width + 2 * n.pad, in.channels, n, oy, ow, depth,
+                    patches.data());
       for (int ox = 0; ox < ow; ++ox) {
         float* o = out.f.data() + (static_cast<size_t>(oy) * ow + ox) * cout;
         std::copy(n.bias.begin(), n.bias.end(), o);
@@ -107,6 +119,13 @@ Int8ConvPlan planInt8Conv(const Node& n, QuantParams inQ, const Int8Kernel& kern
     plan.dequantScale[o] = static_cast<float>(realScale);
     if (!n.floatOutput) plan.multiplier[o] = fixed::quantizeMultiplier(realScale / n.outQ.scale);
   }
+  std::vector<int32_t> multipliers, shifts;
+  for (const fixed::QuantizedMultiplier& m : plan.multiplier) {
+    multipliers.push_back(m.multiplier);
+    shifts.push_back(m.shift);
+  }
+  plan.requant = makeRequantTable(plan.bias, multipliers, shifts, n.outQ.zeroPoint,
+                                  n.relu ? n.outQ.zeroPoint : 0);
   return plan;
 }
 
@@ -118,28 +137,35 @@ Tensor convInt8(const Tensor& in, const Node& n, const Int8ConvPlan& plan, Threa
   // Padding with the zero point: real zero, so the correction folded into plan.bias holds.
   const std::vector<uint8_t> padded = padInput(in.u8, in.height, in.width, in.channels, n.pad,
                                                static_cast<uint8_t>(plan.inZeroPoint), pool);
-  Tensor out = n.floatOutput ? Tensor::makeFloat(oh, ow, cout)
-                             : Tensor::makeQuantized(oh, ow, cout, n.outQ);
-  const int32_t lo = n.relu ? n.outQ.zeroPoint : 0;
+  Tensor out =
+      n.floatOutput ? Tensor::makeFloat(oh, ow, cout) : Tensor::makeQuantized(oh, ow, cout, n.outQ);
+  const Int8Kernel& kernel = *plan.kernel;
+  const size_t paddedRow = static_cast<size_t>(in.width + 2 * n.pad) * in.channels;
+  const int run = n.k * in.channels;  // bytes of one patch row, contiguous in NHWC
+  const bool inPlace = kernel.gemmPatches && run % kernel.depthAlign == 0;
   pool.parallelFor(oh, [&](int y0, int y1) {
-    std::vector<uint8_t> patches(static_cast<size_t>(ow) * stride, 0);
+    std::vector<uint8_t> patches(inPlace ? 0 : static_cast<size_t>(ow) * stride, 0);
     std::vector<int32_t> acc(static_cast<size_t>(ow) * cout);
     for (int oy = y0; oy < y1; ++oy) {
-      gatherPatches(padded.data(), in.width + 2 * n.pad, in.channels, n, oy, ow, stride, patches.data());
-      plan.kernel->gemm(patches.data(), ow, plan.packed, acc.data());
+      if (inPlace) {
+        kernel.gemmPatches(padded.data() + static_cast<size_t>(oy) * n.stride * paddedRow, ow,
+                           static_cast<size_t>(n.stride) * in.channels, paddedRow, n.k, run,
+                           plan.packed, acc.data());
+      } else {
+        gatherPatches(padded.data(), in.width + 2 * n.pad, in.channels, n, oy, ow, stride,
+                      patches.data());
+        kernel.gemm(patches.data(), ow, plan.packed, acc.data());
+      }
       const size_t base = static_cast<size_t>(oy) * ow * cout;
       if (n.floatOutput) {
         for (int ox = 0; ox < ow; ++ox)
           for (int c = 0; c < cout; ++c) {
-            float v = plan.dequantScale[c] * static_cast<float>(acc[static_cast<size_t>(ox) * cout + c] + plan.bias[c]);
+            float v = plan.dequantScale[c] *
+                      static_cast<float>(acc[static_cast<size_t>(ox) * cout + c] + plan.bias[c]);
             out.f[base + static_cast<size_t>(ox) * cout + c] = n.relu ? std::max(v, 0.0f) : v;
           }
       } else {
-        for (int ox = 0; ox < ow; ++ox)
-          for (int c = 0; c < cout; ++c)
-            out.u8[base + static_cast<size_t>(ox) * cout + c] = fixed::requantize(
-                acc[static_cast<size_t>(ox) * cout + c] + plan.bias[c], plan.multiplier[c],
-                n.outQ.zeroPoint, lo);
+        kernel.requantize(acc.data(), acc.size(), plan.requant, out.u8.data() + base);
       }
     }
   });

@@ -27,6 +27,7 @@ struct Int8ConvPlan {
   std::vector<fixed::QuantizedMultiplier> multiplier;  // inScale * weightScale[o] / outScale
   std::vector<float> dequantScale;                     // inScale * weightScale[o] (float output)
   int32_t inZeroPoint = 0;
+  RequantTable requant;  // bias + multiplier per channel, tiled for the kernels
 };
 Int8ConvPlan planInt8Conv(const Node& n, QuantParams inQ, const Int8Kernel& kernel);
 Tensor convInt8(const Tensor& in, const Node& n, const Int8ConvPlan& plan, ThreadPool& pool);

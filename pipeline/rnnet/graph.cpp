@@ -157,4 +157,24 @@ int requiredInputDivisor(const Graph& graph) {
   return divisor;
 }
 
+int64_t multiplyAccumulates(const Graph& graph, int height, int width) {
+  const auto info = validateGraph(graph, "graph");
+  int64_t total = 0;
+  for (const Node& n : graph.nodes) {
+    if (n.op != OpType::Conv) continue;
+    const ValueInfo& out = info[n.output];
+    const int64_t pixels = (static_cast<int64_t>(height) * out.num / out.den) *
+                           (static_cast<int64_t>(width) * out.num / out.den);
+    total += pixels * n.cout * n.k * n.k * n.cin;
+  }
+  return total;
+}
+
+int64_t parameterCount(const Graph& graph) {
+  int64_t total = 0;
+  for (const Node& n : graph.nodes)
+    if (n.op == OpType::Conv) total += static_cast<int64_t>(n.cout) * (n.k * n.k * n.cin + 1);
+  return total;
+}
+
 }  // namespace rig::rnnet

@@ -81,4 +81,9 @@ std::vector<ValueInfo> validateGraph(const Graph& graph, const std::string& what
 // The input sizes must be divisible by this (stride products of the pyramid).
 int requiredInputDivisor(const Graph& graph);
 
+// Multiply-accumulates of all convolutions for one height x width input, and the number of
+// convolution weights and biases (BN folded, so a little below the PyTorch parameter count).
+int64_t multiplyAccumulates(const Graph& graph, int height, int width);
+int64_t parameterCount(const Graph& graph);
+
 }  // namespace rig::rnnet

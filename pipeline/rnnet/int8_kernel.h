@@ -22,11 +22,34 @@ struct PackedWeights {
 // acc[r][o] = sum_k a[r][k] * w[o][k] for r < rows, with a uint8 (rows of paddedDepth bytes,
 // zero past depth) and acc rows of cout int32. No zero points: the caller folds them into
 // the bias (zero-point correction) and requantizes with fixed_point.h.
+// Requantization constants of one convolution, tiled so that element i of a [pixel][cout]
+// accumulator row uses entry i % period (period = lcm(cout, 16), a whole number of vectors).
+struct RequantTable {
+  int cout = 0;
+  int period = 0;
+  std::vector<int32_t> bias, multiplier, shift;
+  int32_t zeroPoint = 0, lo = 0;  // lo: clamp floor (the zero point for a fused ReLU)
+};
+RequantTable makeRequantTable(const std::vector<int32_t>& bias,
+                              const std::vector<int32_t>& multiplier,
+                              const std::vector<int32_t>& shift, int32_t zeroPoint, int32_t lo);
+
+// out[i] = fixed::requantize(acc[i] + bias, multiplier, zeroPoint, lo) for count elements
+// starting at a pixel boundary: the reference every vector version must equal.
+void requantizeReference(const int32_t* acc, size_t count, const RequantTable& table, uint8_t* out);
+
 struct Int8Kernel {
   const char* name;
   int depthAlign;
   void (*pack)(const int8_t* w, int cout, int depth, PackedWeights& out);
   void (*gemm)(const uint8_t* a, int rows, const PackedWeights& w, int32_t* acc);
+  // Optional (nullptr: the caller gathers patches into rows for gemm). The same sums, reading
+  // the patch of pixel p in place: kRows runs of `run` bytes at base + p * pixelStride +
+  // r * rowStride, in the order of the flattened patch. Used only when run % depthAlign == 0.
+  void (*gemmPatches)(const uint8_t* base, int pixels, size_t pixelStride, size_t rowStride,
+                      int kRows, int run, const PackedWeights& w, int32_t* acc);
+  // Requantization of accumulator rows, bit-exact with requantizeReference.
+  void (*requantize)(const int32_t* acc, size_t count, const RequantTable& table, uint8_t* out);
 };
 
 enum class KernelChoice { Auto, Scalar, Avx2, Avx512Vnni, Neon, NeonDot };

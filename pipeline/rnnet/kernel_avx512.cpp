@@ -1,7 +1,11 @@
 // AVX-512 VNNI int8 kernel (x86-64): vpdpbusd multiplies uint8 activations by int8 weights
 // and sums groups of four into int32 lanes exactly (no 16-bit saturation), 16 output
-// channels per register. Compiled with -mavx512f -mavx512bw -mavx512vl -mavx512vnni; only
-// called when the CPU reports those features.
+// channels per register; it reads convolution patches in place (no im2col copy) and
+// requantizes 16 lanes at a time with the fixed_point.h arithmetic. Compiled with
+// -mavx512f -mavx512bw -mavx512vl -mavx512vnni; only called when the CPU reports those.
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*() values, which trips a false
+// -Wmaybe-uninitialized inside its own headers (GCC bug 105593).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 
 #include <cstring>
@@ -27,28 +31,42 @@ void packVnni(const int8_t* w, int cout, int depth, PackedWeights& out) {
   for (int o = 0; o < cout; ++o)
     for (int k = 0; k < depth; ++k) {
       const int8_t v = w[static_cast<size_t>(o) * depth + k];
-      const size_t at = ((static_cast<size_t>(o / kLanes) * groups + k / 4) * kLanes + o % kLanes) * 4 + k % 4;
+      const size_t at =
+          ((static_cast<size_t>(o / kLanes) * groups + k / 4) * kLanes + o % kLanes) * 4 + k % 4;
       out.bytes[at] = v;
       out.rowSum[o] += v;
     }
 }
 
+// Where the depth of pixel p lives: kRows runs of `run` bytes (run % 4 == 0).
+struct PatchSource {
+  const uint8_t* base;
+  size_t pixelStride, rowStride;
+  int kRows, run;
+};
+
 template <int Rows, int Blocks>
-inline void tile(const uint8_t* a, const PackedWeights& w, int block0, int32_t* acc) {
-  const int groups = w.paddedDepth / 4;
+inline void tile(const PatchSource& src, int pixel0, const PackedWeights& w, int block0,
+                 int32_t* acc) {
+  const int groups = w.paddedDepth / 4, groupsPerRun = src.run / 4;
   __m512i sum[Rows][Blocks];
   for (int r = 0; r < Rows; ++r)
     for (int b = 0; b < Blocks; ++b) sum[r][b] = _mm512_setzero_si512();
-  const int8_t* base = w.bytes.data() + static_cast<size_t>(block0) * groups * 64;
-  for (int g = 0; g < groups; ++g) {
-    __m512i wv[Blocks];
-    for (int b = 0; b < Blocks; ++b)
-      wv[b] = _mm512_loadu_si512(base + (static_cast<size_t>(b) * groups + g) * 64);
-    for (int r = 0; r < Rows; ++r) {
-      int32_t quad;
-      std::memcpy(&quad, a + static_cast<size_t>(r) * w.paddedDepth + 4 * g, 4);
-      const __m512i av = _mm512_set1_epi32(quad);
-      for (int b = 0; b < Blocks; ++b) sum[r][b] = _mm512_dpbusd_epi32(sum[r][b], av, wv[b]);
+  const int8_t* weights = w.bytes.data() + static_cast<size_t>(block0) * groups * 64;
+  const uint8_t* pixel = src.base + static_cast<size_t>(pixel0) * src.pixelStride;
+  int g = 0;
+  for (int kr = 0; kr < src.kRows; ++kr) {
+    const uint8_t* run = pixel + kr * src.rowStride;
+    for (int j = 0; j < groupsPerRun; ++j, ++g) {
+      __m512i wv[Blocks];
+      for (int b = 0; b < Blocks; ++b)
+        wv[b] = _mm512_loadu_si512(weights + (static_cast<size_t>(b) * groups + g) * 64);
+      for (int r = 0; r < Rows; ++r) {
+        int32_t quad;
+        std::memcpy(&quad, run + r * src.pixelStride + 4 * j, 4);
+        const __m512i av = _mm512_set1_epi32(quad);
+        for (int b = 0; b < Blocks; ++b) sum[r][b] = _mm512_dpbusd_epi32(sum[r][b], av, wv[b]);
+      }
     }
   }
   for (int r = 0; r < Rows; ++r)
@@ -56,37 +74,111 @@ inline void tile(const uint8_t* a, const PackedWeights& w, int block0, int32_t* 
       const int o0 = (block0 + b) * kLanes;
       const int valid = w.cout - o0 < kLanes ? w.cout - o0 : kLanes;
       const __mmask16 mask = static_cast<__mmask16>((1u << valid) - 1);
-      _mm512_mask_storeu_epi32(acc + static_cast<size_t>(r) * w.cout + o0, mask, sum[r][b]);
+      _mm512_mask_storeu_epi32(acc + static_cast<size_t>(pixel0 + r) * w.cout + o0, mask,
+                               sum[r][b]);
     }
 }
 
 template <int Rows>
-inline void rowTile(const uint8_t* a, const PackedWeights& w, int32_t* acc) {
+inline void rowTile(const PatchSource& src, int pixel0, const PackedWeights& w, int32_t* acc) {
   const int blocks = (w.cout + kLanes - 1) / kLanes;
   int b = 0;
-  for (; b + 2 <= blocks; b += 2) tile<Rows, 2>(a, w, b, acc);
-  if (b < blocks) tile<Rows, 1>(a, w, b, acc);
+  for (; b + 2 <= blocks; b += 2) tile<Rows, 2>(src, pixel0, w, b, acc);
+  if (b < blocks) tile<Rows, 1>(src, pixel0, w, b, acc);
+}
+
+void run(const PatchSource& src, int pixels, const PackedWeights& w, int32_t* acc) {
+  int p = 0;
+  // With one block of channels there are registers for twice the pixels.
+  if (w.cout <= kLanes)
+    for (; p + 12 <= pixels; p += 12) tile<12, 1>(src, p, w, 0, acc);
+  for (; p + 6 <= pixels; p += 6) rowTile<6>(src, p, w, acc);
+  for (; p < pixels; ++p) rowTile<1>(src, p, w, acc);
 }
 
 void gemmVnni(const uint8_t* a, int rows, const PackedWeights& w, int32_t* acc) {
-  constexpr int kRows = 6;
-  int r = 0;
-  // With one block of channels there are registers for twice the rows.
-  if (w.cout <= kLanes) {
-    for (; r + 12 <= rows; r += 12)
-      tile<12, 1>(a + static_cast<size_t>(r) * w.paddedDepth, w, 0,
-                  acc + static_cast<size_t>(r) * w.cout);
+  run({a, static_cast<size_t>(w.paddedDepth), 0, 1, w.paddedDepth}, rows, w, acc);
+}
+
+void gemmPatchesVnni(const uint8_t* base, int pixels, size_t pixelStride, size_t rowStride,
+                     int kRows, int runBytes, const PackedWeights& w, int32_t* acc) {
+  run({base, pixelStride, rowStride, kRows, runBytes}, pixels, w, acc);
+}
+
+// fixed::saturatingRoundingDoublingHighMul on 16 lanes, for multipliers in [0, 2^31) (the
+// only ones quantizeMultiplier makes, so the INT32_MIN * INT32_MIN overflow cannot occur).
+inline __m512i doublingHighMul(__m512i a, __m512i b) {
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i positiveNudge = _mm512_set1_epi64(int64_t{1} << 30);
+  const __m512i negativeNudge = _mm512_set1_epi64(1 - (int64_t{1} << 30));
+  const __m512i truncationBias = _mm512_set1_epi64((int64_t{1} << 31) - 1);
+  auto half = [&](__m512i x, __m512i y) {
+    const __m512i product = _mm512_mul_epi32(x, y);  // even lanes, sign-extended, 64-bit
+    const __mmask8 negative = _mm512_cmplt_epi64_mask(product, zero);
+    __m512i s =
+        _mm512_add_epi64(product, _mm512_mask_blend_epi64(negative, positiveNudge, negativeNudge));
+    // Division by 2^31 truncating towards zero: bias negative values before the shift.
+    const __mmask8 sNegative = _mm512_cmplt_epi64_mask(s, zero);
+    s = _mm512_mask_add_epi64(s, sNegative, s, truncationBias);
+    return _mm512_srai_epi64(s, 31);
+  };
+  const __m512i even = half(a, b);
+  const __m512i odd = half(_mm512_srli_epi64(a, 32), _mm512_srli_epi64(b, 32));
+  return _mm512_mask_blend_epi32(0xAAAA, even, _mm512_slli_epi64(odd, 32));
+}
+
+// fixed::roundingDivideByPOT with a per-lane exponent in [0, 31].
+inline __m512i roundingDivideByPot(__m512i x, __m512i exponent) {
+  const __m512i one = _mm512_set1_epi32(1);
+  const __m512i mask = _mm512_sub_epi32(_mm512_sllv_epi32(one, exponent), one);
+  const __m512i remainder = _mm512_and_si512(x, mask);
+  const __mmask16 negative = _mm512_cmplt_epi32_mask(x, _mm512_setzero_si512());
+  const __m512i threshold =
+      _mm512_mask_add_epi32(_mm512_srli_epi32(mask, 1), negative, _mm512_srli_epi32(mask, 1), one);
+  const __mmask16 roundUp = _mm512_cmpgt_epi32_mask(remainder, threshold);
+  return _mm512_mask_add_epi32(_mm512_srav_epi32(x, exponent), roundUp,
+                               _mm512_srav_epi32(x, exponent), one);
+}
+
+// fixed::saturatingLeftShift with a per-lane shift in [0, 30].
+inline __m512i saturatingLeftShift(__m512i x, __m512i shift) {
+  const __m512i shifted = _mm512_sllv_epi32(x, shift);
+  const __mmask16 overflow = _mm512_cmpneq_epi32_mask(_mm512_srav_epi32(shifted, shift), x);
+  const __mmask16 negative = _mm512_cmplt_epi32_mask(x, _mm512_setzero_si512());
+  const __m512i saturated =
+      _mm512_mask_blend_epi32(negative, _mm512_set1_epi32(0x7FFFFFFF),
+                              _mm512_set1_epi32(static_cast<int32_t>(0x80000000u)));
+  return _mm512_mask_blend_epi32(overflow, shifted, saturated);
+}
+
+void requantizeAvx512(const int32_t* acc, size_t count, const RequantTable& t, uint8_t* out) {
+  const __m512i zeroPoint = _mm512_set1_epi32(t.zeroPoint);
+  const __m512i lo = _mm512_set1_epi32(t.lo), hi = _mm512_set1_epi32(255);
+  const __m512i zero = _mm512_setzero_si512();
+  size_t c = 0;
+  for (size_t i = 0; i < count; i += kLanes) {
+    const size_t left = count - i;
+    const __mmask16 mask = left >= kLanes ? 0xFFFF : static_cast<__mmask16>((1u << left) - 1);
+    __m512i x = _mm512_maskz_loadu_epi32(mask, acc + i);
+    x = _mm512_add_epi32(x, _mm512_loadu_si512(t.bias.data() + c));
+    const __m512i shift = _mm512_loadu_si512(t.shift.data() + c);
+    const __m512i leftShift = _mm512_max_epi32(shift, zero);
+    const __m512i rightShift = _mm512_max_epi32(_mm512_sub_epi32(zero, shift), zero);
+    x = saturatingLeftShift(x, leftShift);
+    x = doublingHighMul(x, _mm512_loadu_si512(t.multiplier.data() + c));
+    x = roundingDivideByPot(x, rightShift);
+    x = _mm512_min_epi32(_mm512_max_epi32(_mm512_add_epi32(x, zeroPoint), lo), hi);
+    _mm_mask_storeu_epi8(out + i, mask, _mm512_cvtepi32_epi8(x));
+    c += kLanes;
+    if (c == static_cast<size_t>(t.period)) c = 0;
   }
-  for (; r + kRows <= rows; r += kRows)
-    rowTile<kRows>(a + static_cast<size_t>(r) * w.paddedDepth, w, acc + static_cast<size_t>(r) * w.cout);
-  for (; r < rows; ++r)
-    rowTile<1>(a + static_cast<size_t>(r) * w.paddedDepth, w, acc + static_cast<size_t>(r) * w.cout);
 }
 
 }  // namespace
 
 const Int8Kernel* avx512VnniKernel() {
-  static const Int8Kernel kernel = {"avx512vnni", 4, packVnni, gemmVnni};
+  static const Int8Kernel kernel = {"avx512vnni",    4, packVnni, gemmVnni, gemmPatchesVnni,
+                                    requantizeAvx512};
   return &kernel;
 }
 

@@ -1,6 +1,8 @@
 // The portable reference int8 kernel: plain loops, always built, the definition of correct.
 #include <cstring>
+#include <numeric>
 
+#include "pipeline/rnnet/fixed_point.h"
 #include "pipeline/rnnet/int8_kernel.h"
 
 namespace rig::rnnet {
@@ -31,8 +33,34 @@ void gemmScalar(const uint8_t* a, int rows, const PackedWeights& w, int32_t* acc
 
 }  // namespace
 
+RequantTable makeRequantTable(const std::vector<int32_t>& bias,
+                              const std::vector<int32_t>& multiplier,
+                              const std::vector<int32_t>& shift, int32_t zeroPoint, int32_t lo) {
+  RequantTable t;
+  t.cout = static_cast<int>(bias.size());
+  t.period = std::lcm(t.cout, 16);
+  for (int i = 0; i < t.period; ++i) {
+    t.bias.push_back(bias[i % t.cout]);
+    t.multiplier.push_back(multiplier[i % t.cout]);
+    t.shift.push_back(shift[i % t.cout]);
+  }
+  t.zeroPoint = zeroPoint;
+  t.lo = lo;
+  return t;
+}
+
+void requantizeReference(const int32_t* acc, size_t count, const RequantTable& t, uint8_t* out) {
+  size_t c = 0;
+  for (size_t i = 0; i < count; ++i) {
+    out[i] =
+        fixed::requantize(acc[i] + t.bias[c], {t.multiplier[c], t.shift[c]}, t.zeroPoint, t.lo);
+    if (++c == static_cast<size_t>(t.period)) c = 0;
+  }
+}
+
 const Int8Kernel& scalarKernel() {
-  static const Int8Kernel kernel = {"scalar", 1, packScalar, gemmScalar};
+  static const Int8Kernel kernel = {"scalar",   1,       packScalar,
+                                    gemmScalar, nullptr, requantizeReference};
   return kernel;
 }
 

@@ -75,7 +75,7 @@ std::pair<Tensor, Tensor> Model::runTensor(const Tensor& input, const RunOptions
     const Tensor& a = values[n.inputs[0]];
     Tensor out;
     switch (n.op) {
-      case OpType::InputNorm: out = inputNorm(a, n); break;
+      case OpType::InputNorm: out = inputNorm(a, n, pool); break;
       case OpType::Conv:
         out = n.quantized ? convInt8(a, n, plans.int8Conv[i], pool)
                           : convFloat(a, n, plans.floatConv[i], pool);
@@ -84,9 +84,9 @@ std::pair<Tensor, Tensor> Model::runTensor(const Tensor& input, const RunOptions
       case OpType::AvgPool: out = avgPool(a, n); break;
       case OpType::Upsample: out = upsample(a, n, pool); break;
       case OpType::Add: out = add(a, values[n.inputs[1]], n, pool); break;
-      case OpType::Sigmoid: out = sigmoid(a); break;
-      case OpType::NormalizeFacing: out = normalizeFacing(a, n); break;
-      case OpType::Quantize: out = quantize(a, n); break;
+      case OpType::Sigmoid: out = sigmoid(a, pool); break;
+      case OpType::NormalizeFacing: out = normalizeFacing(a, n, pool); break;
+      case OpType::Quantize: out = quantize(a, n, pool); break;
     }
     if (options.observer) options.observer(n.output, out);
     values[n.output] = std::move(out);

@@ -19,8 +19,8 @@ inline int wrapColumn(int x, int width) {
 }
 
 template <typename T>
-void maxPoolRows(const T* in, int h, int w, int c, const Node& n, T* out, int ow, int y0,
-                 int y1, T lowest) {
+void maxPoolRows(const T* in, int h, int w, int c, const Node& n, T* out, int ow, int y0, int y1,
+                 T lowest) {
   for (int oy = y0; oy < y1; ++oy)
     for (int ox = 0; ox < ow; ++ox) {
       T* o = out + (static_cast<size_t>(oy) * ow + ox) * c;
@@ -29,7 +29,8 @@ void maxPoolRows(const T* in, int h, int w, int c, const Node& n, T* out, int ow
         const int y = oy * n.stride - n.pad + ky;
         if (y < 0 || y >= h) continue;  // height padding: -inf, never the maximum
         for (int kx = 0; kx < n.k; ++kx) {
-          const T* p = in + (static_cast<size_t>(y) * w + wrapColumn(ox * n.stride - n.pad + kx, w)) * c;
+          const T* p =
+              in + (static_cast<size_t>(y) * w + wrapColumn(ox * n.stride - n.pad + kx, w)) * c;
           for (int ch = 0; ch < c; ++ch) o[ch] = std::max(o[ch], p[ch]);
         }
       }
@@ -61,12 +62,14 @@ std::vector<LinearTap> linearTaps(int outExtent, int inExtent, int factor) {
 
 }  // namespace
 
-Tensor inputNorm(const Tensor& in, const Node& n) {
+Tensor inputNorm(const Tensor& in, const Node& n, ThreadPool& pool) {
   Tensor out = Tensor::makeFloat(in.height, in.width, in.channels);
-  const size_t pixels = static_cast<size_t>(in.height) * in.width;
-  for (size_t p = 0; p < pixels; ++p)
-    for (int c = 0; c < in.channels; ++c)
-      out.f[p * in.channels + c] = in.f[p * in.channels + c] * n.scale[c] + n.shift[c];
+  const size_t rowPixels = in.width;
+  pool.parallelFor(in.height, [&](int y0, int y1) {
+    for (size_t p = y0 * rowPixels; p < y1 * rowPixels; ++p)
+      for (int c = 0; c < in.channels; ++c)
+        out.f[p * in.channels + c] = in.f[p * in.channels + c] * n.scale[c] + n.shift[c];
+  });
   return out;
 }
 
@@ -76,8 +79,8 @@ Tensor maxPool(const Tensor& in, const Node& n, ThreadPool& pool) {
   if (in.quantized) {
     Tensor out = Tensor::makeQuantized(oh, ow, in.channels, in.q);
     pool.parallelFor(oh, [&](int y0, int y1) {
-      maxPoolRows<uint8_t>(in.u8.data(), in.height, in.width, in.channels, n, out.u8.data(), ow,
-                           y0, y1, 0);
+      maxPoolRows<uint8_t>(in.u8.data(), in.height, in.width, in.channels, n, out.u8.data(), ow, y0,
+                           y1, 0);
     });
     return out;
   }
@@ -99,7 +102,8 @@ Tensor avgPool(const Tensor& in, const Node& n) {
       std::fill(sum.begin(), sum.end(), 0.0f);
       for (int ky = 0; ky < n.k; ++ky)
         for (int kx = 0; kx < n.k; ++kx) {
-          const float* p = in.f.data() + (static_cast<size_t>(oy * n.k + ky) * in.width + ox * n.k + kx) * c;
+          const float* p =
+              in.f.data() + (static_cast<size_t>(oy * n.k + ky) * in.width + ox * n.k + kx) * c;
           for (int ch = 0; ch < c; ++ch) sum[ch] += p[ch];
         }
       float* o = out.f.data() + (static_cast<size_t>(oy) * ow + ox) * c;
@@ -115,6 +119,9 @@ Tensor upsample(const Tensor& in, const Node& n, ThreadPool& pool) {
   if (in.quantized) {
     Tensor out = Tensor::makeQuantized(oh, ow, c, in.q);
     const int denominator = 4 * f * f, half = denominator / 2;
+    int shift = 0;
+    while ((1 << shift) < denominator) ++shift;
+    const bool powerOfTwo = (1 << shift) == denominator;  // values are non-negative: >> == /
     pool.parallelFor(oh, [&](int y0, int y1) {
       for (int oy = y0; oy < y1; ++oy) {
         const LinearTap& ty = rows[oy];
@@ -127,8 +134,9 @@ Tensor upsample(const Tensor& in, const Node& n, ThreadPool& pool) {
           for (int ch = 0; ch < c; ++ch) {
             const int top = tx.w0 * r0[a + ch] + tx.w1 * r0[b + ch];
             const int bottom = tx.w0 * r1[a + ch] + tx.w1 * r1[b + ch];
+            const int sum = ty.w0 * top + ty.w1 * bottom + half;
             o[static_cast<size_t>(ox) * c + ch] =
-                static_cast<uint8_t>((ty.w0 * top + ty.w1 * bottom + half) / denominator);
+                static_cast<uint8_t>(powerOfTwo ? sum >> shift : sum / denominator);
           }
         }
       }
@@ -158,17 +166,34 @@ Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool) {
   if (a.height != b.height || a.width != b.width || a.channels != b.channels)
     throw Error("rnnet add: input sizes differ (" + std::to_string(a.height) + "x" +
                 std::to_string(a.width) + " vs " + std::to_string(b.height) + "x" +
-                std::to_string(b.width) + "); the input size must be divisible by the net's strides");
+                std::to_string(b.width) +
+                "); the input size must be divisible by the net's strides");
   const int rows = a.height;
   const size_t rowElements = static_cast<size_t>(a.width) * a.channels;
   if (a.quantized) {
     Tensor out = Tensor::makeQuantized(a.height, a.width, a.channels, n.outQ);
-    const fixed::AddParams p = fixed::makeAddParams(a.q.scale, a.q.zeroPoint, b.q.scale,
-                                                    b.q.zeroPoint, n.outQ.scale,
-                                                    n.outQ.zeroPoint, n.relu);
+    const fixed::AddParams p = fixed::makeAddParams(
+        a.q.scale, a.q.zeroPoint, b.q.scale, b.q.zeroPoint, n.outQ.scale, n.outQ.zeroPoint, n.relu);
+    // The result depends only on the two bytes: for big tensors a 256 x 256 table of
+    // quantizedAdd itself is faster and, being made of the same function, exact.
+    const size_t elements = a.elements();
+    std::vector<uint8_t> table;
+    if (elements >= 4 * 65536) {
+      table.resize(65536);
+      pool.parallelFor(256, [&](int a0, int a1) {
+        for (int x = a0; x < a1; ++x)
+          for (int y = 0; y < 256; ++y)
+            table[x * 256 + y] =
+                fixed::quantizedAdd(static_cast<uint8_t>(x), static_cast<uint8_t>(y), p);
+      });
+    }
     pool.parallelFor(rows, [&](int y0, int y1) {
-      for (size_t i = y0 * rowElements; i < y1 * rowElements; ++i)
-        out.u8[i] = fixed::quantizedAdd(a.u8[i], b.u8[i], p);
+      const size_t begin = y0 * rowElements, end = y1 * rowElements;
+      if (!table.empty()) {
+        for (size_t i = begin; i < end; ++i) out.u8[i] = table[a.u8[i] * 256 + b.u8[i]];
+      } else {
+        for (size_t i = begin; i < end; ++i) out.u8[i] = fixed::quantizedAdd(a.u8[i], b.u8[i], p);
+      }
     });
     return out;
   }
@@ -182,37 +207,51 @@ Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool) {
   return out;
 }
 
-Tensor sigmoid(const Tensor& in) {
+Tensor sigmoid(const Tensor& in, ThreadPool& pool) {
   Tensor out = Tensor::makeFloat(in.height, in.width, in.channels);
-  for (size_t i = 0; i < in.f.size(); ++i) out.f[i] = 1.0f / (1.0f + std::exp(-in.f[i]));
+  const size_t row = static_cast<size_t>(in.width) * in.channels;
+  pool.parallelFor(in.height, [&](int y0, int y1) {
+    for (size_t i = y0 * row; i < y1 * row; ++i) out.f[i] = 1.0f / (1.0f + std::exp(-in.f[i]));
+  });
   return out;
 }
 
-Tensor normalizeFacing(const Tensor& in, const Node& n) {
+Tensor normalizeFacing(const Tensor& in, const Node& n, ThreadPool& pool) {
   Tensor out = Tensor::makeFloat(in.height, in.width, 3);
   const double pi = 3.14159265358979323846;
-  for (int y = 0; y < in.height; ++y) {
-    const double phi = pi * (y + 0.5) / in.height - pi / 2;
-    for (int x = 0; x < in.width; ++x) {
-      const double lambda = 2 * pi * (x + 0.5) / in.width - pi;
-      const float d[3] = {static_cast<float>(std::cos(phi) * std::sin(lambda)),
-                          static_cast<float>(std::sin(phi)),
-                          static_cast<float>(std::cos(phi) * std::cos(lambda))};
-      const float* v = in.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
-      const float norm = std::max(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), n.eps);
-      float u[3] = {v[0] / norm, v[1] / norm, v[2] / norm};
-      const float facing = u[0] * d[0] + u[1] * d[1] + u[2] * d[2] > 0 ? -1.0f : 1.0f;
-      float* o = out.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
-      for (int c = 0; c < 3; ++c) o[c] = u[c] * facing;
-    }
+  std::vector<double> sinLambda(in.width), cosLambda(in.width);
+  for (int x = 0; x < in.width; ++x) {
+    const double lambda = 2 * pi * (x + 0.5) / in.width - pi;
+    sinLambda[x] = std::sin(lambda);
+    cosLambda[x] = std::cos(lambda);
   }
+  pool.parallelFor(in.height, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y) {
+      const double phi = pi * (y + 0.5) / in.height - pi / 2;
+      const double cosPhi = std::cos(phi), sinPhi = std::sin(phi);
+      for (int x = 0; x < in.width; ++x) {
+        // Directions rounded to float from double, as the PyTorch model does.
+        const float d[3] = {static_cast<float>(cosPhi * sinLambda[x]), static_cast<float>(sinPhi),
+                            static_cast<float>(cosPhi * cosLambda[x])};
+        const float* v = in.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
+        const float norm = std::max(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), n.eps);
+        float u[3] = {v[0] / norm, v[1] / norm, v[2] / norm};
+        const float facing = u[0] * d[0] + u[1] * d[1] + u[2] * d[2] > 0 ? -1.0f : 1.0f;
+        float* o = out.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
+        for (int c = 0; c < 3; ++c) o[c] = u[c] * facing;
+      }
+    }
+  });
   return out;
 }
 
-Tensor quantize(const Tensor& in, const Node& n) {
+Tensor quantize(const Tensor& in, const Node& n, ThreadPool& pool) {
   Tensor out = Tensor::makeQuantized(in.height, in.width, in.channels, n.outQ);
-  for (size_t i = 0; i < in.f.size(); ++i)
-    out.u8[i] = fixed::quantizeValue(in.f[i], n.outQ.scale, n.outQ.zeroPoint);
+  const size_t row = static_cast<size_t>(in.width) * in.channels;
+  pool.parallelFor(in.height, [&](int y0, int y1) {
+    for (size_t i = y0 * row; i < y1 * row; ++i)
+      out.u8[i] = fixed::quantizeValue(in.f[i], n.outQ.scale, n.outQ.zeroPoint);
+  });
   return out;
 }
 

@@ -12,16 +12,16 @@ inline int windowOutputExtent(int extent, int k, int stride, int pad) {
   return (extent + 2 * pad - k) / stride + 1;
 }
 
-Tensor inputNorm(const Tensor& in, const Node& n);
+Tensor inputNorm(const Tensor& in, const Node& n, ThreadPool& pool);
 Tensor maxPool(const Tensor& in, const Node& n, ThreadPool& pool);  // float or uint8
 Tensor avgPool(const Tensor& in, const Node& n);                    // float
 // Float: PyTorch's bilinear rule in float arithmetic. uint8: the same interpolation with
 // integer weights in units of 1/(2 factor) per axis (exact), rounded half up, same q.
 Tensor upsample(const Tensor& in, const Node& n, ThreadPool& pool);
 Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool);  // float or uint8
-Tensor sigmoid(const Tensor& in);
-Tensor normalizeFacing(const Tensor& in, const Node& n);
-Tensor quantize(const Tensor& in, const Node& n);
+Tensor sigmoid(const Tensor& in, ThreadPool& pool);
+Tensor normalizeFacing(const Tensor& in, const Node& n, ThreadPool& pool);
+Tensor quantize(const Tensor& in, const Node& n, ThreadPool& pool);
 Tensor dequantize(const Tensor& in);
 
 }  // namespace rig::rnnet

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
 #include "pipeline/rnnet/conv.h"
+#include "pipeline/rnnet/fixed_point.h"
 #include "pipeline/rnnet/int8_kernel.h"
 
 namespace rig::rnnet {
@@ -102,6 +105,38 @@ TEST(RnnetKernels, SimdGemmsAreBitExactAtExtremeValues) {
   }
 }
 
+TEST(RnnetKernels, VectorRequantizationIsBitExact) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int32_t> anyValue(std::numeric_limits<int32_t>::min() / 2,
+                                                  std::numeric_limits<int32_t>::max() / 2);
+  std::uniform_int_distribution<int32_t> smallValue(-300000, 300000);
+  std::uniform_real_distribution<double> exponent(-20, 3);  // multipliers 1e-6 .. 8 (left shifts too)
+  for (int cout : {1, 3, 8, 16, 17, 24, 32, 64}) {
+    std::vector<int32_t> bias, multiplier, shift;
+    for (int c = 0; c < cout; ++c) {
+      const fixed::QuantizedMultiplier m = fixed::quantizeMultiplier(std::pow(2.0, exponent(rng)));
+      bias.push_back(smallValue(rng));
+      multiplier.push_back(m.multiplier);
+      shift.push_back(m.shift);
+    }
+    for (int32_t lo : {0, 77}) {
+      const RequantTable table = makeRequantTable(bias, multiplier, shift, 77, lo);
+      for (int pixels : {1, 2, 5, 33}) {
+        std::vector<int32_t> acc(static_cast<size_t>(pixels) * cout);
+        for (size_t i = 0; i < acc.size(); ++i) acc[i] = (i % 3 == 0) ? anyValue(rng) : smallValue(rng);
+        acc[0] = std::numeric_limits<int32_t>::max() / 2;
+        std::vector<uint8_t> expected(acc.size()), got(acc.size(), 1);
+        requantizeReference(acc.data(), acc.size(), table, expected.data());
+        for (const Int8Kernel* kernel : availableKernels()) {
+          std::fill(got.begin(), got.end(), 1);
+          kernel->requantize(acc.data(), acc.size(), table, got.data());
+          EXPECT_EQ(got, expected) << kernel->name << " cout " << cout << " pixels " << pixels;
+        }
+      }
+    }
+  }
+}
+
 Node randomConv(int k, int stride, int cin, int cout, bool relu, bool floatOutput, std::mt19937& rng) {
   Node n;
   n.op = OpType::Conv;
@@ -134,7 +169,12 @@ TEST(RnnetKernels, Int8ConvolutionsAreBitExactAcrossKernelsAndThreads) {
                         {3, 2, 8, 16, 9, 12, true, false},  {7, 2, 4, 8, 16, 32, true, false},
                         {1, 2, 13, 17, 7, 14, false, false}, {3, 1, 16, 3, 8, 16, false, true},
                         {3, 1, 1, 1, 1, 2, false, false},   {7, 2, 3, 33, 5, 6, true, false},
-                        {3, 2, 31, 19, 11, 22, true, false}, {5, 1, 9, 24, 3, 5, false, false}};
+                        {3, 2, 31, 19, 11, 22, true, false}, {5, 1, 9, 24, 3, 5, false, false},
+                        // channel counts whose patch rows suit the in-place (no im2col) kernels
+                        {3, 1, 8, 8, 13, 26, true, false},  {3, 1, 4, 3, 6, 12, false, true},
+                        {1, 1, 16, 32, 5, 10, false, false}, {1, 2, 32, 64, 6, 12, false, false},
+                        {3, 2, 12, 20, 9, 18, true, false}, {7, 2, 4, 32, 14, 28, true, false},
+                        {3, 1, 64, 64, 4, 8, true, false},  {3, 1, 8, 8, 1, 2, true, false}};
   const QuantParams inQ{0.02f, 121};
   for (const Case& c : cases) {
     const Node n = randomConv(c.k, c.stride, c.cin, c.cout, c.relu, c.floatOutput, rng);

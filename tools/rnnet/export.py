@@ -109,8 +109,9 @@ class RawOutputs(torch.nn.Module):
 
     def forward(self, x):
         r, n = self.model.raw(x)
-        n = n / torch.clamp(torch.linalg.norm(n, dim=1, keepdim=True), min=rnnet_model.NORMAL_EPS)
-        return torch.sigmoid(r), n
+        # sqrt(|n|^2 + eps^2) instead of clamp(|n|, eps): OpenCV 4.6 cannot import opset-11 Clip.
+        norm = torch.sqrt((n * n).sum(dim=1, keepdim=True) + rnnet_model.NORMAL_EPS ** 2)
+        return torch.sigmoid(r), n / norm
 
 
 def export_onnx(model, path, h, w):
@@ -134,6 +135,8 @@ def main():
     p.add_argument("--out", required=True, help="our model file (.rnnet)")
     p.add_argument("--onnx", help="also write ONNX here")
     p.add_argument("--onnx-size", default="512x1024", help="HxW of the ONNX input")
+    p.add_argument("--onnx-zero-pad", help="also write an ONNX with zero instead of wrap-around "
+                   "padding in width (same MACs; OpenCV's best case, for the benchmark)")
     p.add_argument("--summary", action="store_true", help="print params and MACs at 512x1024")
     args = p.parse_args()
     torch.set_grad_enabled(False)
@@ -142,6 +145,11 @@ def main():
     if args.onnx:
         h, w = (int(v) for v in args.onnx_size.split("x"))
         export_onnx(model, args.onnx, h, w)
+    if args.onnx_zero_pad:
+        h, w = (int(v) for v in args.onnx_size.split("x"))
+        rnnet_model.ZERO_PAD_WIDTH = True
+        export_onnx(model, args.onnx_zero_pad, h, w)
+        rnnet_model.ZERO_PAD_WIDTH = False
     if args.summary:
         print(json.dumps({"params": rnnet_model.count_params(model),
                           "macs_512x1024": rnnet_model.count_macs(model, 512, 1024)}))

@@ -27,9 +27,22 @@ PUBLISHED_CONFIG = {
 
 NORMAL_EPS = 1e-6
 
+# Benchmark-only switch: ordinary zero padding in width instead of the wrap-around (same
+# MACs), to time OpenCV DNN on its best case without the Slice/Concat nodes of circular pads.
+ZERO_PAD_WIDTH = False
+
 
 def wrap_pad_width(x, pad):
-    return F.pad(x, (pad, pad, 0, 0), mode="circular") if pad > 0 else x
+    if pad == 0:
+        return x
+    return F.pad(x, (pad, pad, 0, 0)) if ZERO_PAD_WIDTH else F.pad(x, (pad, pad, 0, 0), mode="circular")
+
+
+def conv_wrapped(conv, x, pad):
+    """conv (built with padding (pad, 0)) applied with the width padding of wrap_pad_width."""
+    if ZERO_PAD_WIDTH:
+        return F.conv2d(x, conv.weight, conv.bias, conv.stride, padding=(pad, pad))
+    return conv(wrap_pad_width(x, pad))
 
 
 class ConvBN(nn.Module):
@@ -43,7 +56,7 @@ class ConvBN(nn.Module):
         self.relu = relu
 
     def forward(self, x):
-        y = self.bn(self.conv(wrap_pad_width(x, self.pad)))
+        y = self.bn(conv_wrapped(self.conv, x, self.pad))
         return F.relu(y) if self.relu else y
 
 
@@ -85,7 +98,7 @@ class Decoder(nn.Module):
         for block, skip in zip(self.blocks, reversed(features[:-1])):
             d = block(up2(d)) + skip
         d = self.final(up2(d))
-        return self.head(wrap_pad_width(d, 1))
+        return conv_wrapped(self.head, d, 1)
 
 
 class UNet(nn.Module):
@@ -108,7 +121,10 @@ class UNet(nn.Module):
     def forward(self, x):
         s = self.stem(x)
         features = [s]
-        y = F.max_pool2d(wrap_pad_width(s, 1), 3, stride=2, padding=(1, 0))
+        if ZERO_PAD_WIDTH:
+            y = F.max_pool2d(s, 3, stride=2, padding=1)
+        else:
+            y = F.max_pool2d(wrap_pad_width(s, 1), 3, stride=2, padding=(1, 0))
         for stage in self.stages:
             y = stage(y)
             features.append(y)
