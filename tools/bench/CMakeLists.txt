@@ -11,4 +11,6 @@ endfunction()
 
 # One line per benchmark program:
 rig_add_benchmark(envlight_bench SOURCES envlight_bench.cpp LIBS rig_envlight)
+rig_add_benchmark(rnnet_bench SOURCES rnnet_bench.cpp LIBS rig_rnnet opencv_dnn)
+target_compile_definitions(rnnet_bench PRIVATE RIG_BINARY_DIR="${CMAKE_BINARY_DIR}" RIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 rig_add_benchmark(depth_bench SOURCES depth_bench.cpp ../../tests/depth/synthetic_pair.cpp LIBS rig_depth)
