@@ -19,6 +19,13 @@ add_library(rig_drivers_gpio STATIC
 )
 target_link_libraries(rig_drivers_gpio PUBLIC rig_drivers Threads::Threads PRIVATE PkgConfig::LIBGPIOD)
 
+add_library(rig_drivers_v4l2 STATIC
+  v4l2/real_v4l2_system.cpp
+  v4l2/v4l2_camera.cpp
+)
+target_link_libraries(rig_drivers_v4l2 PUBLIC rig_drivers PRIVATE opencv_imgcodecs opencv_imgproc
+  PkgConfig::LIBV4L2)
+
 # The recording format (drivers/RECORDING.md).
 add_library(rig_drivers_recording STATIC
   recording/recording.cpp
@@ -28,9 +35,11 @@ target_link_libraries(rig_drivers_recording PUBLIC rig_drivers opencv_imgcodecs 
 
 add_library(rig_drivers_fake STATIC
   fake/fake_gpio.cpp
+  fake/fake_v4l2.cpp
   fake/recording_led.cpp
   fake/replay_camera.cpp
   fake/scripted_button.cpp
   fake/synthetic_session.cpp
 )
-target_link_libraries(rig_drivers_fake PUBLIC rig_drivers rig_drivers_gpio rig_drivers_recording)
+target_link_libraries(rig_drivers_fake PUBLIC rig_drivers rig_drivers_gpio rig_drivers_recording
+  rig_drivers_v4l2)

@@ -5,3 +5,6 @@ rig_add_test(drivers_gpio_test
 rig_add_test(drivers_recording_test
   SOURCES recording_test.cpp
   LIBS rig_drivers_fake rig_drivers_recording)
+rig_add_test(drivers_v4l2_test
+  SOURCES v4l2_test.cpp
+  LIBS rig_drivers_fake rig_drivers_v4l2)
