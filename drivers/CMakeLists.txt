@@ -26,6 +26,13 @@ add_library(rig_drivers_v4l2 STATIC
 target_link_libraries(rig_drivers_v4l2 PUBLIC rig_drivers PRIVATE opencv_imgcodecs opencv_imgproc
   PkgConfig::LIBV4L2)
 
+# Samsung Gear 360 (2017): protocol framing, the stream demuxer, the camera over USB.
+add_library(rig_drivers_gear360 STATIC
+  gear360/chunk_demuxer.cpp
+  gear360/protocol.cpp
+)
+target_link_libraries(rig_drivers_gear360 PUBLIC rig_drivers)
+
 # The recording format (drivers/RECORDING.md).
 add_library(rig_drivers_recording STATIC
   recording/recording.cpp

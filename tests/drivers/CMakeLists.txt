@@ -8,3 +8,16 @@ rig_add_test(drivers_recording_test
 rig_add_test(drivers_v4l2_test
   SOURCES v4l2_test.cpp
   LIBS rig_drivers_fake rig_drivers_v4l2)
+rig_add_test(drivers_gear360_protocol_test
+  SOURCES gear360_protocol_test.cpp
+  LIBS rig_drivers_gear360)
+# The demuxer's libFuzzer target needs clang; a short run is a test labelled "fuzz".
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # The demuxer source is compiled in, so the fuzzer sees its coverage.
+  add_executable(fuzz_chunk_demuxer fuzz_chunk_demuxer.cpp
+    ${CMAKE_SOURCE_DIR}/drivers/gear360/chunk_demuxer.cpp)
+  target_compile_options(fuzz_chunk_demuxer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_chunk_demuxer PRIVATE -fsanitize=fuzzer,address,undefined)
+  add_test(NAME fuzz_chunk_demuxer COMMAND fuzz_chunk_demuxer -runs=200000 -max_len=20000)
+  set_tests_properties(fuzz_chunk_demuxer PROPERTIES LABELS fuzz)
+endif()
