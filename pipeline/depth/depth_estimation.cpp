@@ -156,7 +156,7 @@ DepthResult estimateDepth(const cv::Mat& top, const cv::Mat& bottom, double base
   cv::Mat weight = cv::max(result.confidence, kFilledConfidence);
   weight.setTo(kFilledConfidence, ~result.measured);
   const int radius = std::max(1, static_cast<int>(std::lround(options.smoothRadius * scale)));
-  cv::Mat smoothed = jointBilateral(filled, top, weight, radius, options.smoothColourSigma);
+  cv::Mat smoothed = jointBilateral(filled, toGrey(top), weight, radius, options.smoothColourSigma);
   if (!options.smooth) depth.copyTo(smoothed, result.measured);
   result.depth = smoothed;
   result.confidence.setTo(kFilledConfidence, ~result.measured & (result.depth > 0.f));

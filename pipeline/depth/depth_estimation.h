@@ -28,7 +28,7 @@ struct DepthOptions {
   int refineIterations = 0;
   // Final edge-aware smoothing of the depth guided by the top image (SGM only).
   bool smooth = true;
-  int smoothRadius = 6;             // pixels at 512 rows
+  int smoothRadius = 12;            // pixels at 512 rows
   double smoothColourSigma = 12.0;  // 8-bit grey levels
   SgmParams sgm;                    // `disparities` is replaced by disparityRange() of the input
 };

@@ -150,58 +150,73 @@ void fillSmoothly(cv::Mat& depth) {
   }
 }
 
-cv::Mat jointBilateral(const cv::Mat& depth, const cv::Mat& guide, const cv::Mat& weight,
-                       int radius, double colourSigma) {
-  CV_Assert(depth.type() == CV_32F && weight.type() == CV_32F && depth.size() == guide.size() &&
-            depth.size() == weight.size() && guide.depth() == CV_8U);
+namespace {
+
+// One 1-D pass of the joint bilateral filter, along rows (wrapping at the seam) or columns
+// (clamped at the poles). Also returns each output's total weight, normalised by the spatial
+// kernel, as the confidence the second pass gives it.
+void bilateralPass(const cv::Mat& depth, const cv::Mat& guide, const cv::Mat& weight,
+                   const std::vector<float>& spatial, const std::vector<float>& colour,
+                   bool alongRows, cv::Mat& outDepth, cv::Mat& outWeight) {
   const int rows = depth.rows, cols = depth.cols;
-  const int channels = guide.channels();
-  // Every other neighbour: twice the reach for the same work.
-  const int stride = radius >= 4 ? 2 : 1;
-  const double spatialSigma = std::max(1.0, radius / 2.0);
-  std::vector<float> spatial((2 * radius + 1) * (2 * radius + 1));
-  for (int dy = -radius; dy <= radius; ++dy) {
-    for (int dx = -radius; dx <= radius; ++dx) {
-      spatial[(dy + radius) * (2 * radius + 1) + dx + radius] =
-          static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * spatialSigma * spatialSigma)));
-    }
-  }
-  std::vector<float> colour(255 * 3 + 1);
-  for (size_t i = 0; i < colour.size(); ++i) {
-    const double difference = static_cast<double>(i) / channels;
-    colour[i] =
-        static_cast<float>(std::exp(-difference * difference / (2 * colourSigma * colourSigma)));
-  }
-  cv::Mat out = depth.clone();
+  const int radius = static_cast<int>(spatial.size() / 2);
+  float spatialSum = 0;
+  for (float s : spatial) spatialSum += s;
+  outDepth = depth.clone();
+  outWeight = cv::Mat::zeros(depth.size(), CV_32F);
   cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
     for (int v = range.start; v < range.end; ++v) {
       const uint8_t* centreGuide = guide.ptr<uint8_t>(v);
       for (int u = 0; u < cols; ++u) {
-        double sum = 0, total = 0;
-        for (int dy = -radius; dy <= radius; dy += stride) {
-          const int vv = v + dy;
-          if (vv < 0 || vv >= rows) continue;
-          const float* d = depth.ptr<float>(vv);
-          const float* w = weight.ptr<float>(vv);
-          const uint8_t* g = guide.ptr<uint8_t>(vv);
-          for (int dx = -radius; dx <= radius; dx += stride) {
-            int uu = u + dx;
+        float sum = 0, total = 0;
+        for (int k = -radius; k <= radius; ++k) {
+          int vv = v, uu = u;
+          if (alongRows) {
+            uu += k;
             uu = uu < 0 ? uu + cols : (uu >= cols ? uu - cols : uu);
-            if (!(d[uu] > 0.f) || !(w[uu] > 0.f)) continue;
-            int difference = 0;
-            for (int c = 0; c < channels; ++c) {
-              difference += std::abs(g[uu * channels + c] - centreGuide[u * channels + c]);
-            }
-            const double k = spatial[(dy + radius) * (2 * radius + 1) + dx + radius] *
-                             colour[difference] * w[uu];
-            sum += k * d[uu];
-            total += k;
+          } else {
+            vv += k;
+            if (vv < 0 || vv >= rows) continue;
           }
+          const float d = depth.at<float>(vv, uu);
+          const float w = weight.at<float>(vv, uu);
+          if (!(d > 0.f) || !(w > 0.f)) continue;
+          const int difference = std::abs(guide.at<uint8_t>(vv, uu) - centreGuide[u]);
+          const float kernel = spatial[k + radius] * colour[difference] * w;
+          sum += kernel * d;
+          total += kernel;
         }
-        if (total > 1e-12) out.at<float>(v, u) = static_cast<float>(sum / total);
+        if (total > 1e-20f) {
+          outDepth.at<float>(v, u) = sum / total;
+          outWeight.at<float>(v, u) = total / spatialSum;
+        }
       }
     }
   });
+}
+
+}  // namespace
+
+cv::Mat jointBilateral(const cv::Mat& depth, const cv::Mat& guide, const cv::Mat& weight,
+                       int radius, double colourSigma) {
+  CV_Assert(depth.type() == CV_32F && weight.type() == CV_32F && depth.size() == guide.size() &&
+            depth.size() == weight.size() && guide.depth() == CV_8U && radius >= 1);
+  // Separable (rows, then columns): 2(2r + 1) taps instead of (2r + 1)^2, on grey levels.
+  cv::Mat grey = guide;
+  if (guide.channels() == 3) cv::cvtColor(guide, grey, cv::COLOR_RGB2GRAY);
+  CV_Assert(grey.type() == CV_8U);
+  const double spatialSigma = std::max(1.0, radius / 2.0);
+  std::vector<float> spatial(2 * radius + 1);
+  for (int k = -radius; k <= radius; ++k) {
+    spatial[k + radius] = static_cast<float>(std::exp(-k * k / (2 * spatialSigma * spatialSigma)));
+  }
+  std::vector<float> colour(256);
+  for (int i = 0; i < 256; ++i) {
+    colour[i] = static_cast<float>(std::exp(-i * i / (2 * colourSigma * colourSigma)));
+  }
+  cv::Mat across, acrossWeight, out, outWeight;
+  bilateralPass(depth, grey, weight, spatial, colour, true, across, acrossWeight);
+  bilateralPass(across, grey, acrossWeight, spatial, colour, false, out, outWeight);
   return out;
 }
 

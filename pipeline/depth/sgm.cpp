@@ -6,6 +6,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <memory>
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 #include <vector>
 
 #include "pipeline/depth/census.h"
@@ -19,6 +25,34 @@ namespace {
 using Cost = int16_t;
 constexpr Cost kUnreachable = 16000;
 
+// A volume buffer left uninitialised: std::vector would first zero ~100 MB that every pass
+// overwrites anyway. Fresh memory costs one page fault per 4 KiB page, a large share of the
+// run time on small ARM boards and VMs, so the buffer asks Linux for huge pages where it can.
+template <typename T>
+struct Buffer {
+  static constexpr size_t kHugePage = size_t{2} << 20;
+  explicit Buffer(size_t count) : size(count) {
+    const size_t bytes = (count * sizeof(T) + kHugePage - 1) / kHugePage * kHugePage;
+    void* memory = std::aligned_alloc(kHugePage, bytes);
+    if (!memory) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+    madvise(memory, bytes, MADV_HUGEPAGE);  // advice only: failure just means small pages
+#endif
+    values.reset(static_cast<T*>(memory));
+  }
+  T* data() {
+    return values.get();
+  }
+  const T* data() const {
+    return values.get();
+  }
+  struct Free {
+    void operator()(T* p) const { std::free(p); }
+  };
+  std::unique_ptr<T[], Free> values;
+  size_t size;
+};
+
 struct Volume {
   int rows = 0, cols = 0, disparities = 0;
   size_t index(int y, int x) const { return (static_cast<size_t>(y) * cols + x) * disparities; }
@@ -26,9 +60,9 @@ struct Volume {
 
 // Census Hamming cost for every (y, x, d). A bottom pixel above the top pole (x - d < 0) does
 // not exist: it gets the worst cost so no path prefers it.
-std::vector<uint8_t> matchingCost(const std::vector<uint64_t>& top,
-                                  const std::vector<uint64_t>& bottom, const Volume& vol) {
-  std::vector<uint8_t> cost(static_cast<size_t>(vol.rows) * vol.cols * vol.disparities);
+Buffer<uint8_t> matchingCost(const std::vector<uint64_t>& top, const std::vector<uint64_t>& bottom,
+                             const Volume& vol) {
+  Buffer<uint8_t> cost(static_cast<size_t>(vol.rows) * vol.cols * vol.disparities);
   cv::parallel_for_(cv::Range(0, vol.rows), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       const uint64_t* t = top.data() + static_cast<size_t>(y) * vol.cols;
@@ -53,8 +87,8 @@ struct Direction {
 
 class Aggregator {
  public:
-  Aggregator(const std::vector<uint8_t>& cost, const cv::Mat& guide, const Volume& vol,
-             const SgmParams& params, std::vector<Cost>& sum)
+  Aggregator(const Buffer<uint8_t>& cost, const cv::Mat& guide, const Volume& vol,
+             const SgmParams& params, Buffer<Cost>& sum)
       : cost_(cost), guide_(guide), vol_(vol), params_(params), sum_(sum) {
     // P2 falls towards P1 across intensity edges, where depth discontinuities are likely.
     for (int g = 0; g < 256; ++g) {
@@ -90,6 +124,7 @@ class Aggregator {
         runLine(x, y, dir, length, warmup, bufferA.data() + 1, bufferB.data() + 1);
       }
     });
+    first_ = false;
   }
 
  private:
@@ -132,19 +167,24 @@ class Aggregator {
 
   void accumulate(int y, int x, const Cost* __restrict path) {
     Cost* __restrict s = sum_.data() + vol_.index(y, x);
-    for (int d = 0; d < vol_.disparities; ++d) s[d] = static_cast<Cost>(s[d] + path[d]);
+    if (first_) {
+      for (int d = 0; d < vol_.disparities; ++d) s[d] = path[d];
+    } else {
+      for (int d = 0; d < vol_.disparities; ++d) s[d] = static_cast<Cost>(s[d] + path[d]);
+    }
   }
 
-  const std::vector<uint8_t>& cost_;
+  const Buffer<uint8_t>& cost_;
   const cv::Mat& guide_;
   const Volume& vol_;
   const SgmParams& params_;
-  std::vector<Cost>& sum_;
+  Buffer<Cost>& sum_;
+  bool first_ = true;  // the first direction stores its costs, the others add theirs
   std::array<Cost, 256> largePenalty_{};
 };
 
 // Winner-takes-all with sub-pixel parabola and a uniqueness margin, in the top view.
-void selectTop(const std::vector<Cost>& sum, const Volume& vol, const SgmParams& params,
+void selectTop(const Buffer<Cost>& sum, const Volume& vol, const SgmParams& params,
                SgmResult& result) {
   cv::parallel_for_(cv::Range(0, vol.rows), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
@@ -183,7 +223,7 @@ void selectTop(const std::vector<Cost>& sum, const Volume& vol, const SgmParams&
 }
 
 // Integer disparity of each bottom pixel from the same aggregated costs, for the check.
-cv::Mat selectBottom(const std::vector<Cost>& sum, const Volume& vol) {
+cv::Mat selectBottom(const Buffer<Cost>& sum, const Volume& vol) {
   cv::Mat bottom(vol.rows, vol.cols, CV_32S);
   cv::parallel_for_(cv::Range(0, vol.rows), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
@@ -192,7 +232,7 @@ cv::Mat selectBottom(const std::vector<Cost>& sum, const Volume& vol) {
         const int reachable = std::min(vol.disparities, vol.cols - xb);
         int best = 0, bestCost = kUnreachable;
         for (int d = 0; d < reachable; ++d) {
-          const int c = sum[vol.index(y, xb + d) + d];
+          const int c = sum.data()[vol.index(y, xb + d) + d];
           if (c < bestCost) {
             bestCost = c;
             best = d;
@@ -214,9 +254,8 @@ SgmResult semiGlobalMatch(const cv::Mat& topT, const cv::Mat& bottomT, const cv:
   CV_Assert(params.disparities >= 2 && params.penaltyLarge < 256 && params.penaltySmall > 0);
   const Volume vol{topT.rows, topT.cols, params.disparities};
 
-  const std::vector<uint8_t> cost =
-      matchingCost(censusTransform(topT), censusTransform(bottomT), vol);
-  std::vector<Cost> sum(cost.size(), 0);
+  const Buffer<uint8_t> cost = matchingCost(censusTransform(topT), censusTransform(bottomT), vol);
+  Buffer<Cost> sum(cost.size);
   Aggregator aggregator(cost, guideT, vol, params, sum);
   static const Direction axisAligned[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
   static const Direction diagonal[] = {{1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
