@@ -28,8 +28,15 @@ std::string joined(const std::string& dir, const std::string& name) {
 }
 
 struct Search {
-  std::string found;   // empty when nothing matched
-  std::string looked;  // what was tried, for the "missing" line
+  std::string found;               // empty when nothing matched
+  std::vector<std::string> tried;  // paths looked at, for the "missing" line
+
+  std::string described() const {
+    if (tried.empty()) return "no folder given";
+    std::string text = "looked for " + tried.front();
+    for (size_t i = 1; i < tried.size(); ++i) text += ", " + tried[i];
+    return text;
+  }
 };
 
 // The explicit file if given (it must exist), else the first candidate present in `dir`.
@@ -37,20 +44,13 @@ Search find(const std::string& explicitFile, const std::string& dir,
             const std::vector<std::string>& candidates) {
   if (!explicitFile.empty()) {
     requireReadableFile(explicitFile);
-    return {explicitFile, explicitFile};
+    return {explicitFile, {explicitFile}};
   }
   Search search;
-  if (dir.empty()) {
-    search.looked = "no directory given";
-    return search;
-  }
+  if (dir.empty()) return search;
   for (const std::string& name : candidates) {
     const std::string path = joined(dir, name);
-    if (search.looked.empty()) {
-      search.looked = path;
-    } else {
-      search.looked += ", " + path;
-    }
+    search.tried.push_back(path);
     std::error_code error;
     if (search.found.empty() && fs::is_regular_file(path, error)) search.found = path;
   }
@@ -64,9 +64,9 @@ std::optional<FilePair> pair(const std::string& quantity, const Search& pred, co
   if (pred.found.empty() && gt.found.empty()) {
     missing.push_back(quantity + ": neither prediction nor ground truth found");
   } else if (pred.found.empty()) {
-    missing.push_back(quantity + ": no prediction (looked for " + pred.looked + ")");
+    missing.push_back(quantity + ": no prediction (" + pred.described() + ")");
   } else {
-    missing.push_back(quantity + ": no ground truth (looked for " + gt.looked + ")");
+    missing.push_back(quantity + ": no ground truth (" + gt.described() + ")");
   }
   return std::nullopt;
 }
@@ -98,8 +98,8 @@ void discoverReflectance(const EvalSources& sources, const Search& gt, EvalFiles
       find("", sources.predDir, {"reflectance_refined.png", "output_albedo_refined.png"});
   const Search coarse = find("", sources.predDir, {"reflectance.png", "output_albedo_coarse.png"});
   if (refined.found.empty() && coarse.found.empty()) {
-    const Search none{
-        "", sources.predDir.empty() ? refined.looked : refined.looked + ", " + coarse.looked};
+    Search none = refined;
+    none.tried.insert(none.tried.end(), coarse.tried.begin(), coarse.tried.end());
     pair("reflectance", none, gt, files.missing);
     return;
   }
@@ -123,12 +123,18 @@ void discoverLights(const EvalSources& sources, EvalFiles& files) {
   }
   const auto lights = indexedExrFiles(sources.predDir, "light_");
   const auto probes = indexedExrFiles(sources.gtDir, "probe_");
+  // The partner of an indexed file, described as discovery would have looked for it.
+  auto partner = [](const std::string& dir, const std::string& name) {
+    Search search;
+    if (!dir.empty()) search.tried.push_back(joined(dir, name));
+    return search.described();
+  };
   for (const auto& [index, path] : lights) {
     const std::string name = "light_" + std::to_string(index);
     const auto probe = probes.find(index);
     if (probe == probes.end()) {
-      files.missing.push_back(name + ": no ground truth (looked for " +
-                              joined(sources.gtDir, "probe_" + std::to_string(index) + ".exr") +
+      files.missing.push_back(name + ": no ground truth (" +
+                              partner(sources.gtDir, "probe_" + std::to_string(index) + ".exr") +
                               ")");
     } else {
       files.lights.push_back({name, {path, probe->second}});
@@ -136,8 +142,8 @@ void discoverLights(const EvalSources& sources, EvalFiles& files) {
   }
   for (const auto& [index, path] : probes) {
     if (!lights.count(index)) {
-      files.missing.push_back("probe_" + std::to_string(index) + ": no prediction (looked for " +
-                              joined(sources.predDir, "light_" + std::to_string(index) + ".exr") +
+      files.missing.push_back("probe_" + std::to_string(index) + ": no prediction (" +
+                              partner(sources.predDir, "light_" + std::to_string(index) + ".exr") +
                               ")");
     }
   }
