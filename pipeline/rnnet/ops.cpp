@@ -112,7 +112,54 @@ Tensor avgPool(const Tensor& in, const Node& n) {
   return out;
 }
 
+namespace {
+
+// Bilinear x2 of uint8 in units of quarters per axis: output column 2i blends columns
+// (i - 1, i) as (1, 3), column 2i + 1 blends (i, i + 1) as (3, 1), clamped at the ends (the
+// same taps and weights as linearTaps for factor 2). Rows the same way; the sum of 16ths is
+// rounded half up, exactly as the generic path.
+void widenRowTimesTwo(const uint8_t* row, int w, int c, uint16_t* out) {
+  for (int i = 0; i < w; ++i) {
+    const uint8_t* left = row + static_cast<size_t>(i > 0 ? i - 1 : 0) * c;
+    const uint8_t* mid = row + static_cast<size_t>(i) * c;
+    const uint8_t* right = row + static_cast<size_t>(i + 1 < w ? i + 1 : w - 1) * c;
+    uint16_t* even = out + static_cast<size_t>(2 * i) * c;
+    uint16_t* odd = even + c;
+    for (int ch = 0; ch < c; ++ch) {
+      even[ch] = static_cast<uint16_t>(left[ch] + 3 * mid[ch]);
+      odd[ch] = static_cast<uint16_t>(3 * mid[ch] + right[ch]);
+    }
+  }
+}
+
+Tensor upsampleTimesTwo(const Tensor& in, ThreadPool& pool) {
+  const int h = in.height, w = in.width, c = in.channels;
+  Tensor out = Tensor::makeQuantized(2 * h, 2 * w, c, in.q);
+  const size_t rowOut = static_cast<size_t>(2 * w) * c, rowIn = static_cast<size_t>(w) * c;
+  pool.parallelFor(2 * h, [&](int y0, int y1) {
+    std::vector<uint16_t> near(rowOut), far(rowOut);
+    for (int oy = y0; oy < y1; ++oy) {
+      const int i = oy / 2;
+      // Even rows take row i - 1 with weight 1, odd rows row i + 1; row i has weight 3.
+      const int other = oy % 2 == 0 ? std::max(i - 1, 0) : std::min(i + 1, h - 1);
+      widenRowTimesTwo(in.u8.data() + i * rowIn, w, c, near.data());
+      widenRowTimesTwo(in.u8.data() + other * rowIn, w, c, far.data());
+      uint8_t* o = out.u8.data() + oy * rowOut;
+      for (size_t j = 0; j < rowOut; ++j)
+        o[j] = static_cast<uint8_t>((3 * near[j] + far[j] + 8) >> 4);
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
 Tensor upsample(const Tensor& in, const Node& n, ThreadPool& pool) {
+  if (in.quantized && n.factor == 2) return upsampleTimesTwo(in, pool);
+  return upsampleGeneric(in, n, pool);
+}
+
+Tensor upsampleGeneric(const Tensor& in, const Node& n, ThreadPool& pool) {
   const int f = n.factor, oh = in.height * f, ow = in.width * f, c = in.channels;
   const std::vector<LinearTap> rows = linearTaps(oh, in.height, f);
   const std::vector<LinearTap> cols = linearTaps(ow, in.width, f);

@@ -18,6 +18,8 @@ Tensor avgPool(const Tensor& in, const Node& n);                    // float
 // Float: PyTorch's bilinear rule in float arithmetic. uint8: the same interpolation with
 // integer weights in units of 1/(2 factor) per axis (exact), rounded half up, same q.
 Tensor upsample(const Tensor& in, const Node& n, ThreadPool& pool);
+// The generic uint8 upsampling (any factor), the reference of the specialised x2 path.
+Tensor upsampleGeneric(const Tensor& in, const Node& n, ThreadPool& pool);
 Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool);  // float or uint8
 Tensor sigmoid(const Tensor& in, ThreadPool& pool);
 Tensor normalizeFacing(const Tensor& in, const Node& n, ThreadPool& pool);

@@ -1,12 +1,21 @@
-// Worker threads woken per parallelFor call; static equal split (rows cost about the same).
+// Worker threads woken per parallelFor call; ranges handed out through an atomic counter.
 #include "pipeline/rnnet/thread_pool.h"
 
 #include <algorithm>
 
 namespace rig::rnnet {
 
+struct ThreadPool::Job {
+  const std::function<void(int, int)>* body = nullptr;
+  int count = 0, chunks = 0;
+  std::atomic<int> next{0}, done{0};
+  std::mutex mutex;
+  std::condition_variable finished;
+  std::exception_ptr error;
+};
+
 ThreadPool::ThreadPool(int threads) : threads_(std::max(1, threads)) {
-  for (int i = 1; i < threads_; ++i) workers_.emplace_back([this, i] { workerLoop(i); });
+  for (int i = 1; i < threads_; ++i) workers_.emplace_back([this] { workerLoop(); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -18,32 +27,37 @@ ThreadPool::~ThreadPool() {
   for (std::thread& t : workers_) t.join();
 }
 
-void ThreadPool::runShare(int index) {
-  const int begin = static_cast<int>(static_cast<long>(count_) * index / threads_);
-  const int end = static_cast<int>(static_cast<long>(count_) * (index + 1) / threads_);
-  if (begin >= end) return;
-  try {
-    (*body_)(begin, end);
-  } catch (...) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!error_) error_ = std::current_exception();
+void ThreadPool::work(Job& job) {
+  for (;;) {
+    const int chunk = job.next.fetch_add(1);
+    if (chunk >= job.chunks) return;
+    const int begin = static_cast<int>(static_cast<long>(job.count) * chunk / job.chunks);
+    const int end = static_cast<int>(static_cast<long>(job.count) * (chunk + 1) / job.chunks);
+    try {
+      (*job.body)(begin, end);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(job.mutex);
+      if (!job.error) job.error = std::current_exception();
+    }
+    if (job.done.fetch_add(1) + 1 == job.chunks) {
+      std::lock_guard<std::mutex> lock(job.mutex);
+      job.finished.notify_all();
+    }
   }
 }
 
-void ThreadPool::workerLoop(int index) {
+void ThreadPool::workerLoop() {
   long seen = 0;
   for (;;) {
+    std::shared_ptr<Job> job;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
       seen = generation_;
+      job = job_;  // keeps the job alive even if the caller has already moved on
     }
-    runShare(index);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (--pending_ == 0) done_.notify_one();
-    }
+    if (job) work(*job);
   }
 }
 
@@ -53,20 +67,26 @@ void ThreadPool::parallelFor(int count, const std::function<void(int, int)>& bod
     body(0, count);
     return;
   }
+  auto job = std::make_shared<Job>();
+  job->body = &body;
+  job->count = count;
+  job->chunks = std::min(count, 4 * threads_);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    body_ = &body;
-    count_ = count;
-    pending_ = threads_ - 1;
-    error_ = nullptr;
+    job_ = job;
     ++generation_;
   }
   wake_.notify_all();
-  runShare(0);
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return pending_ == 0; });
-  body_ = nullptr;
-  if (error_) std::rethrow_exception(error_);
+  work(*job);
+  {
+    std::unique_lock<std::mutex> lock(job->mutex);
+    job->finished.wait(lock, [&] { return job->done.load() == job->chunks; });
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (job_ == job) job_.reset();
+  }
+  if (job->error) std::rethrow_exception(job->error);
 }
 
 }  // namespace rig::rnnet

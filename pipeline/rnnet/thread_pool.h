@@ -1,8 +1,10 @@
 // A fixed set of worker threads that split index ranges (rows of an output) between them.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -18,24 +20,24 @@ class ThreadPool {
 
   int threads() const { return threads_; }
 
-  // Calls body(begin, end) on disjoint contiguous ranges covering [0, count), one range per
-  // thread, and returns when all are done. An exception from a body is rethrown here.
+  // Calls body(begin, end) on disjoint contiguous ranges covering [0, count) and returns when
+  // all are done. Ranges are claimed dynamically (a few per thread), so a worker that the OS
+  // has not scheduled yet never holds the caller up: the caller takes the remaining ranges.
+  // An exception from a body is rethrown here.
   void parallelFor(int count, const std::function<void(int begin, int end)>& body);
 
  private:
-  void workerLoop(int index);
-  void runShare(int index);
+  struct Job;
+  void workerLoop();
+  static void work(Job& job);
 
   int threads_;
   std::vector<std::thread> workers_;
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
-  const std::function<void(int, int)>* body_ = nullptr;
-  int count_ = 0;
+  std::condition_variable wake_;
+  std::shared_ptr<Job> job_;
   long generation_ = 0;
-  int pending_ = 0;
   bool stop_ = false;
-  std::exception_ptr error_;
 };
 
 }  // namespace rig::rnnet
