@@ -29,6 +29,7 @@ target_link_libraries(rig_drivers_v4l2 PUBLIC rig_drivers PRIVATE opencv_imgcode
 # Samsung Gear 360 (2017): protocol framing, the stream demuxer, the camera over USB.
 add_library(rig_drivers_gear360 STATIC
   gear360/chunk_demuxer.cpp
+  gear360/gear360_camera.cpp
   gear360/protocol.cpp
 )
 target_link_libraries(rig_drivers_gear360 PUBLIC rig_drivers)
@@ -42,11 +43,13 @@ target_link_libraries(rig_drivers_recording PUBLIC rig_drivers opencv_imgcodecs 
 
 add_library(rig_drivers_fake STATIC
   fake/fake_gpio.cpp
+  fake/fake_usb_bus.cpp
   fake/fake_v4l2.cpp
   fake/recording_led.cpp
   fake/replay_camera.cpp
   fake/scripted_button.cpp
+  fake/simulated_gear360.cpp
   fake/synthetic_session.cpp
 )
 target_link_libraries(rig_drivers_fake PUBLIC rig_drivers rig_drivers_gpio rig_drivers_recording
-  rig_drivers_v4l2)
+  rig_drivers_v4l2 rig_drivers_gear360)

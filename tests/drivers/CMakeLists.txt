@@ -21,3 +21,6 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_test(NAME fuzz_chunk_demuxer COMMAND fuzz_chunk_demuxer -runs=200000 -max_len=20000)
   set_tests_properties(fuzz_chunk_demuxer PROPERTIES LABELS fuzz)
 endif()
+rig_add_test(drivers_gear360_camera_test
+  SOURCES gear360_camera_test.cpp
+  LIBS rig_drivers_fake rig_drivers_gear360)
