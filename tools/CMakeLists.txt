@@ -2,6 +2,7 @@
 add_subdirectory(cli)
 add_subdirectory(eval)
 add_subdirectory(synth)
+add_subdirectory(envlight)
 add_subdirectory(rig)
 if(RIG_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -108,7 +108,8 @@ NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth)
   const double rowAngle = kPi / h;
   const double columnAngle = 2.0 * kPi / w;
   const size_t reserve = static_cast<size_t>(w) * h;
-  for (auto* a : {&x_, &y_, &z_, &r_, &g_, &b_, &extentV_, &extentH_}) a->reserve(reserve);
+  for (auto* a : {&x_, &y_, &z_, &extentV_, &extentH_}) a->reserve(reserve);
+  colors_.reserve(reserve);
   for (int v = 0; v < h; ++v) {
     const double lat = capture_.latitude(v);
     const double sinLat = std::sin(lat);
@@ -124,9 +125,7 @@ NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth)
       const auto clean = [](float value) {
         return std::isfinite(value) && value > 0.f ? value : 0.f;
       };
-      r_.push_back(clean(c[u][0]));
-      g_.push_back(clean(c[u][1]));
-      b_.push_back(clean(c[u][2]));
+      colors_.emplace_back(clean(c[u][0]), clean(c[u][1]), clean(c[u][2]));
       extentV_.push_back(static_cast<float>(d[u] * rowAngle));
       extentH_.push_back(static_cast<float>(d[u] * columnAngle * cosLat));
     }
@@ -258,13 +257,10 @@ const std::vector<uint32_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
     }
   }
 
-  nearestFilledTexel(zbuffer.owner, w, h, zbuffer.shown);
   // Every texel has a nearest filled one unless no light lies away from the map point (a scene
-  // collapsed onto it); those texels show no light (black).
-  for (uint32_t& t : zbuffer.shown) {
-    if (t != kNoTexel) t = zbuffer.owner[t];
-  }
-  return zbuffer.shown;
+  // collapsed onto it); those texels stay kNoTexel and show no light (black).
+  fillFromNearest(zbuffer.owner, w, h);
+  return zbuffer.owner;
 }
 
 cv::Mat NearFieldLight::nearestLightIndex(const Eigen::Vector3d& at, cv::Size size,
@@ -292,7 +288,7 @@ void NearFieldLight::illuminationMap(const Eigen::Vector3d& at, cv::Size size, c
   auto* out = map.ptr<cv::Vec3f>();
   for (size_t t = 0; t < shown.size(); ++t) {
     const uint32_t i = shown[t];
-    out[t] = i == kNoTexel ? cv::Vec3f(0.f, 0.f, 0.f) : cv::Vec3f(r_[i], g_[i], b_[i]);
+    out[t] = i == kNoTexel ? cv::Vec3f(0.f, 0.f, 0.f) : colors_[i];
   }
 }
 

@@ -53,7 +53,9 @@ class NearFieldLight {
 
   size_t lightCount() const { return x_.size(); }
   Eigen::Vector3f lightPosition(size_t i) const { return {x_[i], y_[i], z_[i]}; }
-  Eigen::Vector3f lightColor(size_t i) const { return {r_[i], g_[i], b_[i]}; }
+  Eigen::Vector3f lightColor(size_t i) const {
+    return {colors_[i][0], colors_[i][1], colors_[i][2]};
+  }
   const cv::Mat& depth() const { return depth_; }
 
  private:
@@ -64,11 +66,12 @@ class NearFieldLight {
 
   Equirect capture_;
   cv::Mat depth_;
-  // Structure of arrays: positions, colours, and the metric size of each light's source pixel
-  // (vertical, horizontal), used by the splat option.
+  // Positions as a structure of arrays (the per-map pass vectorises over them), the metric size
+  // of each light's source pixel (vertical, horizontal; for splats), and colours interleaved
+  // (the final gather reads one light's three channels at once).
   std::vector<float> x_, y_, z_;
-  std::vector<float> r_, g_, b_;
   std::vector<float> extentV_, extentH_;
+  std::vector<cv::Vec3f> colors_;
 };
 
 // Validates the pair used to build a light and prints nothing: the same checks as the

@@ -16,18 +16,16 @@ uint32_t pack(int u, int v) {
   return (static_cast<uint32_t>(v) << 16) | static_cast<uint32_t>(u);
 }
 
-constexpr float kSeed = -1.f;  // below any haversine value: seeds never change
-constexpr float kEmpty = std::numeric_limits<float>::infinity();
-
-// Per-size tables, kept per thread with the score buffer so repeated maps reuse them.
+// Per-size tables and per-map buffers, kept per thread so repeated maps reuse them.
 struct Scratch {
   int width = 0, height = 0;
   std::vector<float> cosLat, halfLatSq, halfLonSq;
-  std::vector<float> score;
-  // Columns of the empty texels, row by row (rowStart[v] .. rowStart[v + 1]): the passes visit
-  // only these, since filled texels never change.
+  std::vector<uint32_t> nearest;  // packed position of the nearest seed found so far, per texel
+  // The empty texels, row by row (rowStart[v] .. rowStart[v + 1]): the passes visit only these,
+  // since filled texels never change; `score` is the distance of their current candidate.
   std::vector<uint16_t> emptyColumns;
   std::vector<uint32_t> rowStart;
+  std::vector<float> score;
 
   void prepare(int w, int h) {
     if (w == width && h == height) return;
@@ -53,53 +51,49 @@ struct Scratch {
 
 class SeedPropagation {
  public:
-  SeedPropagation(const std::vector<uint32_t>& seed, int width, int height, Scratch& scratch,
-                  std::vector<uint32_t>& nearest)
-      : w_(width), h_(height), s_(scratch), nearest_(nearest) {
-    const size_t n = seed.size();
-    nearest_.resize(n);
-    s_.score.resize(n);
+  SeedPropagation(const std::vector<uint32_t>& seed, int width, int height, Scratch& scratch)
+      : w_(width), h_(height), s_(scratch), nearest_(scratch.nearest) {
+    nearest_.resize(seed.size());
     s_.emptyColumns.clear();
     s_.rowStart.resize(h_ + 1);
     for (int v = 0; v < h_; ++v) {
       s_.rowStart[v] = static_cast<uint32_t>(s_.emptyColumns.size());
+      const uint32_t* row = seed.data() + static_cast<size_t>(v) * w_;
+      uint32_t* out = nearest_.data() + static_cast<size_t>(v) * w_;
       for (int u = 0; u < w_; ++u) {
-        const size_t t = static_cast<size_t>(v) * w_ + u;
-        const bool filled = seed[t] != kNoTexel;
-        nearest_[t] = filled ? pack(u, v) : kNoTexel;
-        s_.score[t] = filled ? kSeed : kEmpty;
+        const bool filled = row[u] != kNoTexel;
+        out[u] = filled ? pack(u, v) : kNoTexel;
         if (!filled) s_.emptyColumns.push_back(static_cast<uint16_t>(u));
       }
     }
     s_.rowStart[h_] = static_cast<uint32_t>(s_.emptyColumns.size());
+    s_.score.assign(s_.emptyColumns.size(), std::numeric_limits<float>::infinity());
   }
 
-  // Forward then backward raster pass. Per texel: the texel above (below), then sweeps along the
-  // row both ways; diagonals arrive through the row sweeps.
+  // Forward then backward raster pass. Per empty texel: the texel above (below), then sweeps
+  // along the row both ways; diagonals arrive through the row sweeps.
   void run() {
+    if (s_.emptyColumns.empty()) return;
     for (int v = 0; v < h_; ++v) {
       // Above row 0 lies row 0 itself, half a turn away, across the north pole.
-      if (v > 0) {
-        fromRow(v, v - 1);
-      } else {
-        acrossPole(v);
-      }
+      fromRow(v, v > 0 ? v - 1 : 0, v > 0 ? 0 : w_ / 2);
       sweepRight(v);
       sweepLeft(v);
     }
     for (int v = h_ - 1; v >= 0; --v) {
-      if (v < h_ - 1) {
-        fromRow(v, v + 1);
-      } else {
-        acrossPole(v);
-      }
+      fromRow(v, v < h_ - 1 ? v + 1 : h_ - 1, v < h_ - 1 ? 0 : w_ / 2);
       sweepLeft(v);
       sweepRight(v);
     }
-    for (uint32_t& t : nearest_) {
-      if (t != kNoTexel) t = (t >> 16) * w_ + (t & 0xFFFFu);
-    }
   }
+
+  // Row-major index of the seed nearest to texel t (packed positions turned into indices).
+  uint32_t nearestIndex(size_t t) const {
+    const uint32_t c = nearest_[t];
+    return c == kNoTexel ? kNoTexel : (c >> 16) * w_ + (c & 0xFFFFu);
+  }
+  const std::vector<uint16_t>& emptyColumns() const { return s_.emptyColumns; }
+  uint32_t rowStart(int v) const { return s_.rowStart[v]; }
 
  private:
   // Haversine of the angle between texel (u, v) and the packed texel c (monotonic in angle).
@@ -112,58 +106,48 @@ class SeedPropagation {
     return s_.halfLatSq[dv] + s_.cosLat[v] * s_.cosLat[cv] * s_.halfLonSq[du];
   }
 
-  // Texel t = (u, v) is empty (not a seed): adopt the candidate seed if nearer.
-  bool consider(size_t t, int u, int v, uint32_t candidate) {
+  // Empty texel number e, at (u, v): adopt the candidate seed if nearer.
+  bool consider(uint32_t e, int u, int v, uint32_t candidate) {
+    const size_t t = static_cast<size_t>(v) * w_ + u;
     if (candidate == kNoTexel || candidate == nearest_[t]) return false;
+    // Selects rather than a branch: whether a candidate is nearer is a coin flip in the
+    // interior of holes, and mispredictions would dominate the cost.
     const float d = distance(u, v, candidate);
-    if (d >= s_.score[t]) return false;
-    s_.score[t] = d;
-    nearest_[t] = candidate;
-    return true;
+    const bool nearer = d < s_.score[e];
+    s_.score[e] = nearer ? d : s_.score[e];
+    nearest_[t] = nearer ? candidate : nearest_[t];
+    return nearer;
   }
 
-  const uint16_t* emptyBegin(int v) const { return s_.emptyColumns.data() + s_.rowStart[v]; }
-  const uint16_t* emptyEnd(int v) const { return s_.emptyColumns.data() + s_.rowStart[v + 1]; }
+  uint32_t at(int u, int v) const { return nearest_[static_cast<size_t>(v) * w_ + u]; }
+  int left(int u) const { return u == 0 ? w_ - 1 : u - 1; }
+  int right(int u) const { return u == w_ - 1 ? 0 : u + 1; }
 
-  void fromRow(int v, int other) {
-    const size_t row = static_cast<size_t>(v) * w_;
-    const size_t otherRow = static_cast<size_t>(other) * w_;
-    for (const uint16_t* e = emptyBegin(v); e != emptyEnd(v); ++e) {
-      consider(row + *e, *e, v, nearest_[otherRow + *e]);
-    }
-  }
-  void acrossPole(int v) {
-    const size_t row = static_cast<size_t>(v) * w_;
-    for (const uint16_t* e = emptyBegin(v); e != emptyEnd(v); ++e) {
-      consider(row + *e, *e, v, nearest_[row + (*e + w_ / 2) % w_]);
+  void fromRow(int v, int other, int shift) {
+    const uint16_t* columns = s_.emptyColumns.data();
+    for (uint32_t e = s_.rowStart[v]; e < s_.rowStart[v + 1]; ++e) {
+      const int u = columns[e];
+      consider(e, u, v, at(shift == 0 ? u : (u + shift) % w_, other));
     }
   }
 
   // Left to right over the empty texels (filled ones only pass their own seed on), then on
   // across the seam through the run of empty texels starting at column 0, while they improve.
   void sweepRight(int v) {
-    const size_t row = static_cast<size_t>(v) * w_;
-    const uint16_t* begin = emptyBegin(v);
-    const uint16_t* end = emptyEnd(v);
-    for (const uint16_t* e = begin; e != end; ++e) {
-      consider(row + *e, *e, v, nearest_[row + (*e == 0 ? w_ - 1 : *e - 1)]);
-    }
-    for (const uint16_t* e = begin; e != end && *e == e - begin; ++e) {
-      if (!consider(row + *e, *e, v, nearest_[row + (*e == 0 ? w_ - 1 : *e - 1)])) break;
+    const uint16_t* columns = s_.emptyColumns.data();
+    const uint32_t begin = s_.rowStart[v], end = s_.rowStart[v + 1];
+    for (uint32_t e = begin; e < end; ++e) consider(e, columns[e], v, at(left(columns[e]), v));
+    for (uint32_t e = begin; e < end && columns[e] == e - begin; ++e) {
+      if (!consider(e, columns[e], v, at(left(columns[e]), v))) break;
     }
   }
   void sweepLeft(int v) {
-    const size_t row = static_cast<size_t>(v) * w_;
-    const uint16_t* begin = emptyBegin(v);
-    const uint16_t* end = emptyEnd(v);
-    for (const uint16_t* e = end; e != begin;) {
-      --e;
-      consider(row + *e, *e, v, nearest_[row + (*e == w_ - 1 ? 0 : *e + 1)]);
-    }
-    for (const uint16_t* e = end; e != begin;) {
-      --e;
-      if (*e != w_ - (end - e)) break;
-      if (!consider(row + *e, *e, v, nearest_[row + (*e == w_ - 1 ? 0 : *e + 1)])) break;
+    const uint16_t* columns = s_.emptyColumns.data();
+    const uint32_t begin = s_.rowStart[v], end = s_.rowStart[v + 1];
+    for (uint32_t e = end; e-- > begin;) consider(e, columns[e], v, at(right(columns[e]), v));
+    for (uint32_t e = end; e-- > begin;) {
+      if (columns[e] != static_cast<uint32_t>(w_) - (end - e)) break;
+      if (!consider(e, columns[e], v, at(right(columns[e]), v))) break;
     }
   }
 
@@ -172,24 +156,44 @@ class SeedPropagation {
   std::vector<uint32_t>& nearest_;
 };
 
-}  // namespace
-
-void nearestFilledTexel(const std::vector<uint32_t>& seed, int width, int height,
-                        std::vector<uint32_t>& nearest) {
+void requireFillSize(size_t entries, int width, int height) {
   if (width <= 0 || height <= 0 || width > 0xFFFF || height > 0xFFFF ||
-      seed.size() != static_cast<size_t>(width) * height) {
+      entries != static_cast<size_t>(width) * height) {
     throw Error("nearest fill: bad map size " + std::to_string(width) + "x" +
                 std::to_string(height));
   }
-  thread_local Scratch scratch;
-  scratch.prepare(width, height);
-  SeedPropagation(seed, width, height, scratch, nearest).run();
 }
 
+Scratch& threadScratch(int width, int height) {
+  thread_local Scratch scratch;
+  scratch.prepare(width, height);
+  return scratch;
+}
+
+}  // namespace
+
 std::vector<uint32_t> nearestFilledTexel(const std::vector<uint32_t>& seed, int width, int height) {
-  std::vector<uint32_t> nearest;
-  nearestFilledTexel(seed, width, height, nearest);
+  requireFillSize(seed.size(), width, height);
+  SeedPropagation propagation(seed, width, height, threadScratch(width, height));
+  propagation.run();
+  std::vector<uint32_t> nearest(seed.size());
+  for (size_t t = 0; t < nearest.size(); ++t) nearest[t] = propagation.nearestIndex(t);
   return nearest;
+}
+
+void fillFromNearest(std::vector<uint32_t>& values, int width, int height) {
+  requireFillSize(values.size(), width, height);
+  SeedPropagation propagation(values, width, height, threadScratch(width, height));
+  propagation.run();
+  // Seeds keep their values, so reading them while writing the empty texels is safe.
+  const std::vector<uint16_t>& columns = propagation.emptyColumns();
+  for (int v = 0; v < height; ++v) {
+    for (uint32_t e = propagation.rowStart(v); e < propagation.rowStart(v + 1); ++e) {
+      const size_t t = static_cast<size_t>(v) * width + columns[e];
+      const uint32_t source = propagation.nearestIndex(t);
+      if (source != kNoTexel) values[t] = values[source];
+    }
+  }
 }
 
 }  // namespace rig::envlight

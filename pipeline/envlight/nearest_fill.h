@@ -18,9 +18,10 @@ constexpr uint32_t kNoTexel = 0xFFFFFFFFu;
 // and a few table look-ups per texel. It can pick a seed slightly farther than the true nearest
 // in rare configurations; it never leaves a texel empty when any texel is filled.
 std::vector<uint32_t> nearestFilledTexel(const std::vector<uint32_t>& seed, int width, int height);
-// The same into `nearest` (resized), reusing its storage and a per-thread scratch buffer, so
+// In place: every kNoTexel entry of `values` (a width x height map) takes the value of the
+// nearest entry that is not kNoTexel, as found by nearestFilledTexel(). Work and the per-thread
+// scratch grow with the number of empty entries only, so a mostly full map is cheap, and
 // repeated maps of one size allocate nothing.
-void nearestFilledTexel(const std::vector<uint32_t>& seed, int width, int height,
-                        std::vector<uint32_t>& nearest);
+void fillFromNearest(std::vector<uint32_t>& values, int width, int height);
 
 }  // namespace rig::envlight
