@@ -1,4 +1,4 @@
-// Convolutions: pad once (zero/zero-point rows, wrapped columns), then per output row gather
+// Convolutions: pad (zero/zero-point rows, wrapped columns), then per output row gather
 // the k x k x cin patches (im2col: k contiguous runs of k * cin values per patch in NHWC) and
 // multiply by the weights.
 #include "pipeline/rnnet/conv.h"
@@ -12,51 +12,73 @@ namespace rig::rnnet {
 
 namespace {
 
-// The input with `pad` rows of `fill` above and below and `pad` columns wrapped around from
-// the other side of the panorama on the left and right.
+// Rows [rowBegin, rowEnd) of the input padded with `pad` rows of `fill` above and below and
+// `pad` columns wrapped around from the other side of the panorama on the left and right.
+// Each worker pads just the rows its output rows read (a few rows of halo are done twice),
+// which saves a pass over the tensor and a synchronisation per convolution.
 template <typename T>
-std::vector<T> padInput(const std::vector<T>& in, int h, int w, int c, int pad, T fill,
-                        ThreadPool& pool) {
-  const int pw = w + 2 * pad;
-  const size_t rowElements = static_cast<size_t>(pw) * c;
-  std::vector<T> out(static_cast<size_t>(h + 2 * pad) * rowElements);
-  pool.parallelFor(h + 2 * pad, [&](int y0, int y1) {
-    for (int py = y0; py < y1; ++py) {
-      T* row = out.data() + py * rowElements;
-      const int y = py - pad;
-      if (y < 0 || y >= h) {
-        std::fill(row, row + rowElements, fill);
-        continue;
-      }
-      const T* src = in.data() + static_cast<size_t>(y) * w * c;
-      if (pad <= w) {  // left wrap, the row itself, right wrap
-        const size_t padElements = static_cast<size_t>(pad) * c, rowIn = static_cast<size_t>(w) * c;
-        std::memcpy(row, src + rowIn - padElements, sizeof(T) * padElements);
-        std::memcpy(row + padElements, src, sizeof(T) * rowIn);
-        std::memcpy(row + padElements + rowIn, src, sizeof(T) * padElements);
-        continue;
-      }
-      for (int px = 0; px < pw; ++px) {
-        int x = (px - pad) % w;
-        if (x < 0) x += w;
-        std::memcpy(row + static_cast<size_t>(px) * c, src + static_cast<size_t>(x) * c,
-                    sizeof(T) * c);
-      }
+void padRows(const T* in, int h, int w, int c, int pad, T fill, int rowBegin, int rowEnd, T* out) {
+  const size_t rowElements = static_cast<size_t>(w + 2 * pad) * c;
+  for (int py = rowBegin; py < rowEnd; ++py) {
+    T* row = out + (py - rowBegin) * rowElements;
+    const int y = py - pad;
+    if (y < 0 || y >= h) {
+      std::fill(row, row + rowElements, fill);
+      continue;
     }
-  });
-  return out;
+    const T* src = in + static_cast<size_t>(y) * w * c;
+    if (pad <= w) {  // left wrap, the row itself, right wrap
+      const size_t padElements = static_cast<size_t>(pad) * c, rowIn = static_cast<size_t>(w) * c;
+      std::memcpy(row, src + rowIn - padElements, sizeof(T) * padElements);
+      std::memcpy(row + padElements, src, sizeof(T) * rowIn);
+      std::memcpy(row + padElements + rowIn, src, sizeof(T) * padElements);
+      continue;
+    }
+    for (int px = 0; px < w + 2 * pad; ++px) {
+      int x = (px - pad) % w;
+      if (x < 0) x += w;
+      std::memcpy(row + static_cast<size_t>(px) * c, src + static_cast<size_t>(x) * c,
+                  sizeof(T) * c);
+    }
+  }
 }
+
+// The padded input rows read by output rows [y0, y1): a view of the input itself when there
+// is no padding, else a worker-local padded copy. row(py) points at padded row py.
+template <typename T>
+class PaddedWindow {
+ public:
+  PaddedWindow(const std::vector<T>& in, int h, int w, int c, const Node& n, T fill, int y0, int y1)
+      : rowElements_(static_cast<size_t>(w + 2 * n.pad) * c), begin_(y0 * n.stride) {
+    if (n.pad == 0) {
+      base_ = in.data();
+      begin_ = 0;
+      return;
+    }
+    const int end = std::min((y1 - 1) * n.stride + n.k, h + 2 * n.pad);
+    local_.resize(static_cast<size_t>(end - begin_) * rowElements_);
+    padRows(in.data(), h, w, c, n.pad, fill, begin_, end, local_.data());
+    base_ = local_.data();
+  }
+  const T* row(int py) const { return base_ + static_cast<size_t>(py - begin_) * rowElements_; }
+  size_t rowElements() const { return rowElements_; }
+
+ private:
+  std::vector<T> local_;
+  const T* base_ = nullptr;
+  size_t rowElements_;
+  int begin_;
+};
 
 // Gathers the patches of output row oy into rows of `stride` elements (tail left untouched).
 template <typename T>
-void gatherPatches(const T* padded, int paddedWidth, int c, const Node& n, int oy, int ow,
+void gatherPatches(const PaddedWindow<T>& padded, int c, const Node& n, int oy, int ow,
                    size_t stride, T* patches) {
   const size_t run = static_cast<size_t>(n.k) * c;
   for (int ox = 0; ox < ow; ++ox) {
     T* dst = patches + ox * stride;
     for (int ky = 0; ky < n.k; ++ky) {
-      const T* src =
-          padded + (static_cast<size_t>(oy * n.stride + ky) * paddedWidth + ox * n.stride) * c;
+      const T* src = padded.row(oy * n.stride + ky) + static_cast<size_t>(ox) * n.stride * c;
       std::memcpy(dst + ky * run, src, sizeof(T) * run);
     }
   }
@@ -79,28 +101,29 @@ Tensor convFloat(const Tensor& in, const Node& n, const FloatConvPlan& plan, Thr
   const int oh = windowOutputExtent(in.height, n.k, n.stride, n.pad);
   const int ow = windowOutputExtent(in.width, n.k, n.stride, n.pad);
   const int depth = n.k * n.k * n.cin, cout = n.cout;
-  const std::vector<float> padded =
-      padInput(in.f, in.height, in.width, in.channels, n.pad, 0.0f, pool);
   Tensor out = Tensor::makeFloat(oh, ow, cout);
-  pool.parallelFor(oh, [&](int y0, int y1) {
-    std::vector<float> patches(static_cast<size_t>(ow) * depth);
-    for (int oy = y0; oy < y1; ++oy) {
-      gatherPatches(padded.data(), in.width + 2 * n.pad, in.channels, n, oy, ow, depth,
-                    patches.data());
-      for (int ox = 0; ox < ow; ++ox) {
-        float* o = out.f.data() + (static_cast<size_t>(oy) * ow + ox) * cout;
-        std::copy(n.bias.begin(), n.bias.end(), o);
-        const float* a = patches.data() + static_cast<size_t>(ox) * depth;
-        for (int d = 0; d < depth; ++d) {
-          const float v = a[d];
-          const float* w = plan.weightByDepth.data() + static_cast<size_t>(d) * cout;
-          for (int c = 0; c < cout; ++c) o[c] += v * w[c];
+  pool.parallelFor(
+      oh,
+      [&](int y0, int y1) {
+        const PaddedWindow<float> padded(in.f, in.height, in.width, in.channels, n, 0.0f, y0, y1);
+        std::vector<float> patches(static_cast<size_t>(ow) * depth);
+        for (int oy = y0; oy < y1; ++oy) {
+          gatherPatches(padded, in.channels, n, oy, ow, depth, patches.data());
+          for (int ox = 0; ox < ow; ++ox) {
+            float* o = out.f.data() + (static_cast<size_t>(oy) * ow + ox) * cout;
+            std::copy(n.bias.begin(), n.bias.end(), o);
+            const float* a = patches.data() + static_cast<size_t>(ox) * depth;
+            for (int d = 0; d < depth; ++d) {
+              const float v = a[d];
+              const float* w = plan.weightByDepth.data() + static_cast<size_t>(d) * cout;
+              for (int c = 0; c < cout; ++c) o[c] += v * w[c];
+            }
+            if (n.relu)
+              for (int c = 0; c < cout; ++c) o[c] = std::max(o[c], 0.0f);
+          }
         }
-        if (n.relu)
-          for (int c = 0; c < cout; ++c) o[c] = std::max(o[c], 0.0f);
-      }
-    }
-  });
+      },
+      static_cast<double>(ow) * cout * depth);
   return out;
 }
 
@@ -134,41 +157,43 @@ Tensor convInt8(const Tensor& in, const Node& n, const Int8ConvPlan& plan, Threa
   const int ow = windowOutputExtent(in.width, n.k, n.stride, n.pad);
   const int cout = n.cout;
   const size_t stride = plan.packed.paddedDepth;
-  // Padding with the zero point: real zero, so the correction folded into plan.bias holds.
-  const std::vector<uint8_t> padded = padInput(in.u8, in.height, in.width, in.channels, n.pad,
-                                               static_cast<uint8_t>(plan.inZeroPoint), pool);
   Tensor out =
       n.floatOutput ? Tensor::makeFloat(oh, ow, cout) : Tensor::makeQuantized(oh, ow, cout, n.outQ);
   const Int8Kernel& kernel = *plan.kernel;
-  const size_t paddedRow = static_cast<size_t>(in.width + 2 * n.pad) * in.channels;
   const int run = n.k * in.channels;  // bytes of one patch row, contiguous in NHWC
   const bool inPlace = kernel.gemmPatches && run % kernel.depthAlign == 0;
-  pool.parallelFor(oh, [&](int y0, int y1) {
-    std::vector<uint8_t> patches(inPlace ? 0 : static_cast<size_t>(ow) * stride, 0);
-    std::vector<int32_t> acc(static_cast<size_t>(ow) * cout);
-    for (int oy = y0; oy < y1; ++oy) {
-      if (inPlace) {
-        kernel.gemmPatches(padded.data() + static_cast<size_t>(oy) * n.stride * paddedRow, ow,
-                           static_cast<size_t>(n.stride) * in.channels, paddedRow, n.k, run,
-                           plan.packed, acc.data());
-      } else {
-        gatherPatches(padded.data(), in.width + 2 * n.pad, in.channels, n, oy, ow, stride,
-                      patches.data());
-        kernel.gemm(patches.data(), ow, plan.packed, acc.data());
-      }
-      const size_t base = static_cast<size_t>(oy) * ow * cout;
-      if (n.floatOutput) {
-        for (int ox = 0; ox < ow; ++ox)
-          for (int c = 0; c < cout; ++c) {
-            float v = plan.dequantScale[c] *
-                      static_cast<float>(acc[static_cast<size_t>(ox) * cout + c] + plan.bias[c]);
-            out.f[base + static_cast<size_t>(ox) * cout + c] = n.relu ? std::max(v, 0.0f) : v;
+  pool.parallelFor(
+      oh,
+      [&](int y0, int y1) {
+        // Padding with the zero point: real zero, so the correction folded into plan.bias holds.
+        const PaddedWindow<uint8_t> padded(in.u8, in.height, in.width, in.channels, n,
+                                           static_cast<uint8_t>(plan.inZeroPoint), y0, y1);
+        std::vector<uint8_t> patches(inPlace ? 0 : static_cast<size_t>(ow) * stride, 0);
+        std::vector<int32_t> acc(static_cast<size_t>(ow) * cout);
+        for (int oy = y0; oy < y1; ++oy) {
+          if (inPlace) {
+            kernel.gemmPatches(padded.row(oy * n.stride), ow,
+                               static_cast<size_t>(n.stride) * in.channels, padded.rowElements(),
+                               n.k, run, plan.packed, acc.data());
+          } else {
+            gatherPatches(padded, in.channels, n, oy, ow, stride, patches.data());
+            kernel.gemm(patches.data(), ow, plan.packed, acc.data());
           }
-      } else {
-        kernel.requantize(acc.data(), acc.size(), plan.requant, out.u8.data() + base);
-      }
-    }
-  });
+          const size_t base = static_cast<size_t>(oy) * ow * cout;
+          if (n.floatOutput) {
+            for (int ox = 0; ox < ow; ++ox)
+              for (int c = 0; c < cout; ++c) {
+                float v =
+                    plan.dequantScale[c] *
+                    static_cast<float>(acc[static_cast<size_t>(ox) * cout + c] + plan.bias[c]);
+                out.f[base + static_cast<size_t>(ox) * cout + c] = n.relu ? std::max(v, 0.0f) : v;
+              }
+          } else {
+            kernel.requantize(acc.data(), acc.size(), plan.requant, out.u8.data() + base);
+          }
+        }
+      },
+      static_cast<double>(ow) * cout * n.k * n.k * n.cin / 16);
   return out;
 }
 

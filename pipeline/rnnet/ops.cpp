@@ -65,11 +65,14 @@ std::vector<LinearTap> linearTaps(int outExtent, int inExtent, int factor) {
 Tensor inputNorm(const Tensor& in, const Node& n, ThreadPool& pool) {
   Tensor out = Tensor::makeFloat(in.height, in.width, in.channels);
   const size_t rowPixels = in.width;
-  pool.parallelFor(in.height, [&](int y0, int y1) {
-    for (size_t p = y0 * rowPixels; p < y1 * rowPixels; ++p)
-      for (int c = 0; c < in.channels; ++c)
-        out.f[p * in.channels + c] = in.f[p * in.channels + c] * n.scale[c] + n.shift[c];
-  });
+  pool.parallelFor(
+      in.height,
+      [&](int y0, int y1) {
+        for (size_t p = y0 * rowPixels; p < y1 * rowPixels; ++p)
+          for (int c = 0; c < in.channels; ++c)
+            out.f[p * in.channels + c] = in.f[p * in.channels + c] * n.scale[c] + n.shift[c];
+      },
+      static_cast<double>(in.width) * in.channels);
   return out;
 }
 
@@ -78,17 +81,23 @@ Tensor maxPool(const Tensor& in, const Node& n, ThreadPool& pool) {
   const int ow = windowOutputExtent(in.width, n.k, n.stride, n.pad);
   if (in.quantized) {
     Tensor out = Tensor::makeQuantized(oh, ow, in.channels, in.q);
-    pool.parallelFor(oh, [&](int y0, int y1) {
-      maxPoolRows<uint8_t>(in.u8.data(), in.height, in.width, in.channels, n, out.u8.data(), ow, y0,
-                           y1, 0);
-    });
+    pool.parallelFor(
+        oh,
+        [&](int y0, int y1) {
+          maxPoolRows<uint8_t>(in.u8.data(), in.height, in.width, in.channels, n, out.u8.data(), ow,
+                               y0, y1, 0);
+        },
+        static_cast<double>(ow) * in.channels * n.k * n.k);
     return out;
   }
   Tensor out = Tensor::makeFloat(oh, ow, in.channels);
-  pool.parallelFor(oh, [&](int y0, int y1) {
-    maxPoolRows<float>(in.f.data(), in.height, in.width, in.channels, n, out.f.data(), ow, y0, y1,
-                       -std::numeric_limits<float>::infinity());
-  });
+  pool.parallelFor(
+      oh,
+      [&](int y0, int y1) {
+        maxPoolRows<float>(in.f.data(), in.height, in.width, in.channels, n, out.f.data(), ow, y0,
+                           y1, -std::numeric_limits<float>::infinity());
+      },
+      static_cast<double>(ow) * in.channels * n.k * n.k);
   return out;
 }
 
@@ -136,19 +145,22 @@ Tensor upsampleTimesTwo(const Tensor& in, ThreadPool& pool) {
   const int h = in.height, w = in.width, c = in.channels;
   Tensor out = Tensor::makeQuantized(2 * h, 2 * w, c, in.q);
   const size_t rowOut = static_cast<size_t>(2 * w) * c, rowIn = static_cast<size_t>(w) * c;
-  pool.parallelFor(2 * h, [&](int y0, int y1) {
-    std::vector<uint16_t> near(rowOut), far(rowOut);
-    for (int oy = y0; oy < y1; ++oy) {
-      const int i = oy / 2;
-      // Even rows take row i - 1 with weight 1, odd rows row i + 1; row i has weight 3.
-      const int other = oy % 2 == 0 ? std::max(i - 1, 0) : std::min(i + 1, h - 1);
-      widenRowTimesTwo(in.u8.data() + i * rowIn, w, c, near.data());
-      widenRowTimesTwo(in.u8.data() + other * rowIn, w, c, far.data());
-      uint8_t* o = out.u8.data() + oy * rowOut;
-      for (size_t j = 0; j < rowOut; ++j)
-        o[j] = static_cast<uint8_t>((3 * near[j] + far[j] + 8) >> 4);
-    }
-  });
+  pool.parallelFor(
+      2 * h,
+      [&](int y0, int y1) {
+        std::vector<uint16_t> near(rowOut), far(rowOut);
+        for (int oy = y0; oy < y1; ++oy) {
+          const int i = oy / 2;
+          // Even rows take row i - 1 with weight 1, odd rows row i + 1; row i has weight 3.
+          const int other = oy % 2 == 0 ? std::max(i - 1, 0) : std::min(i + 1, h - 1);
+          widenRowTimesTwo(in.u8.data() + i * rowIn, w, c, near.data());
+          widenRowTimesTwo(in.u8.data() + other * rowIn, w, c, far.data());
+          uint8_t* o = out.u8.data() + oy * rowOut;
+          for (size_t j = 0; j < rowOut; ++j)
+            o[j] = static_cast<uint8_t>((3 * near[j] + far[j] + 8) >> 4);
+        }
+      },
+      static_cast<double>(rowOut) * 4);
   return out;
 }
 
@@ -169,43 +181,50 @@ Tensor upsampleGeneric(const Tensor& in, const Node& n, ThreadPool& pool) {
     int shift = 0;
     while ((1 << shift) < denominator) ++shift;
     const bool powerOfTwo = (1 << shift) == denominator;  // values are non-negative: >> == /
-    pool.parallelFor(oh, [&](int y0, int y1) {
-      for (int oy = y0; oy < y1; ++oy) {
-        const LinearTap& ty = rows[oy];
-        const uint8_t* r0 = in.u8.data() + static_cast<size_t>(ty.i0) * in.width * c;
-        const uint8_t* r1 = in.u8.data() + static_cast<size_t>(ty.i1) * in.width * c;
-        uint8_t* o = out.u8.data() + static_cast<size_t>(oy) * ow * c;
-        for (int ox = 0; ox < ow; ++ox) {
-          const LinearTap& tx = cols[ox];
-          const size_t a = static_cast<size_t>(tx.i0) * c, b = static_cast<size_t>(tx.i1) * c;
-          for (int ch = 0; ch < c; ++ch) {
-            const int top = tx.w0 * r0[a + ch] + tx.w1 * r0[b + ch];
-            const int bottom = tx.w0 * r1[a + ch] + tx.w1 * r1[b + ch];
-            const int sum = ty.w0 * top + ty.w1 * bottom + half;
-            o[static_cast<size_t>(ox) * c + ch] =
-                static_cast<uint8_t>(powerOfTwo ? sum >> shift : sum / denominator);
+    pool.parallelFor(
+        oh,
+        [&](int y0, int y1) {
+          for (int oy = y0; oy < y1; ++oy) {
+            const LinearTap& ty = rows[oy];
+            const uint8_t* r0 = in.u8.data() + static_cast<size_t>(ty.i0) * in.width * c;
+            const uint8_t* r1 = in.u8.data() + static_cast<size_t>(ty.i1) * in.width * c;
+            uint8_t* o = out.u8.data() + static_cast<size_t>(oy) * ow * c;
+            for (int ox = 0; ox < ow; ++ox) {
+              const LinearTap& tx = cols[ox];
+              const size_t a = static_cast<size_t>(tx.i0) * c, b = static_cast<size_t>(tx.i1) * c;
+              for (int ch = 0; ch < c; ++ch) {
+                const int top = tx.w0 * r0[a + ch] + tx.w1 * r0[b + ch];
+                const int bottom = tx.w0 * r1[a + ch] + tx.w1 * r1[b + ch];
+                const int sum = ty.w0 * top + ty.w1 * bottom + half;
+                o[static_cast<size_t>(ox) * c + ch] =
+                    static_cast<uint8_t>(powerOfTwo ? sum >> shift : sum / denominator);
+              }
+            }
           }
-        }
-      }
-    });
+        },
+        static_cast<double>(ow) * c * 4);
     return out;
   }
   Tensor out = Tensor::makeFloat(oh, ow, c);
-  pool.parallelFor(oh, [&](int y0, int y1) {
-    for (int oy = y0; oy < y1; ++oy) {
-      const LinearTap& ty = rows[oy];
-      const float* r0 = in.f.data() + static_cast<size_t>(ty.i0) * in.width * c;
-      const float* r1 = in.f.data() + static_cast<size_t>(ty.i1) * in.width * c;
-      float* o = out.f.data() + static_cast<size_t>(oy) * ow * c;
-      for (int ox = 0; ox < ow; ++ox) {
-        const LinearTap& tx = cols[ox];
-        const size_t a = static_cast<size_t>(tx.i0) * c, b = static_cast<size_t>(tx.i1) * c;
-        for (int ch = 0; ch < c; ++ch)
-          o[static_cast<size_t>(ox) * c + ch] = ty.l0 * (tx.l0 * r0[a + ch] + tx.l1 * r0[b + ch]) +
-                                                ty.l1 * (tx.l0 * r1[a + ch] + tx.l1 * r1[b + ch]);
-      }
-    }
-  });
+  pool.parallelFor(
+      oh,
+      [&](int y0, int y1) {
+        for (int oy = y0; oy < y1; ++oy) {
+          const LinearTap& ty = rows[oy];
+          const float* r0 = in.f.data() + static_cast<size_t>(ty.i0) * in.width * c;
+          const float* r1 = in.f.data() + static_cast<size_t>(ty.i1) * in.width * c;
+          float* o = out.f.data() + static_cast<size_t>(oy) * ow * c;
+          for (int ox = 0; ox < ow; ++ox) {
+            const LinearTap& tx = cols[ox];
+            const size_t a = static_cast<size_t>(tx.i0) * c, b = static_cast<size_t>(tx.i1) * c;
+            for (int ch = 0; ch < c; ++ch)
+              o[static_cast<size_t>(ox) * c + ch] =
+                  ty.l0 * (tx.l0 * r0[a + ch] + tx.l1 * r0[b + ch]) +
+                  ty.l1 * (tx.l0 * r1[a + ch] + tx.l1 * r1[b + ch]);
+          }
+        }
+      },
+      static_cast<double>(ow) * c * 4);
   return out;
 }
 
@@ -227,39 +246,52 @@ Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool) {
     std::vector<uint8_t> table;
     if (elements >= 4 * 65536) {
       table.resize(65536);
-      pool.parallelFor(256, [&](int a0, int a1) {
-        for (int x = a0; x < a1; ++x)
-          for (int y = 0; y < 256; ++y)
-            table[x * 256 + y] =
-                fixed::quantizedAdd(static_cast<uint8_t>(x), static_cast<uint8_t>(y), p);
-      });
+      pool.parallelFor(
+          256,
+          [&](int a0, int a1) {
+            for (int x = a0; x < a1; ++x)
+              for (int y = 0; y < 256; ++y)
+                table[x * 256 + y] =
+                    fixed::quantizedAdd(static_cast<uint8_t>(x), static_cast<uint8_t>(y), p);
+          },
+          256.0 * 256 * 20);
     }
-    pool.parallelFor(rows, [&](int y0, int y1) {
-      const size_t begin = y0 * rowElements, end = y1 * rowElements;
-      if (!table.empty()) {
-        for (size_t i = begin; i < end; ++i) out.u8[i] = table[a.u8[i] * 256 + b.u8[i]];
-      } else {
-        for (size_t i = begin; i < end; ++i) out.u8[i] = fixed::quantizedAdd(a.u8[i], b.u8[i], p);
-      }
-    });
+    pool.parallelFor(
+        rows,
+        [&](int y0, int y1) {
+          const size_t begin = y0 * rowElements, end = y1 * rowElements;
+          if (!table.empty()) {
+            for (size_t i = begin; i < end; ++i) out.u8[i] = table[a.u8[i] * 256 + b.u8[i]];
+          } else {
+            for (size_t i = begin; i < end; ++i)
+              out.u8[i] = fixed::quantizedAdd(a.u8[i], b.u8[i], p);
+          }
+        },
+        static_cast<double>(rowElements));
     return out;
   }
   Tensor out = Tensor::makeFloat(a.height, a.width, a.channels);
-  pool.parallelFor(rows, [&](int y0, int y1) {
-    for (size_t i = y0 * rowElements; i < y1 * rowElements; ++i) {
-      const float s = a.f[i] + b.f[i];
-      out.f[i] = n.relu ? std::max(s, 0.0f) : s;
-    }
-  });
+  pool.parallelFor(
+      rows,
+      [&](int y0, int y1) {
+        for (size_t i = y0 * rowElements; i < y1 * rowElements; ++i) {
+          const float s = a.f[i] + b.f[i];
+          out.f[i] = n.relu ? std::max(s, 0.0f) : s;
+        }
+      },
+      static_cast<double>(rowElements));
   return out;
 }
 
 Tensor sigmoid(const Tensor& in, ThreadPool& pool) {
   Tensor out = Tensor::makeFloat(in.height, in.width, in.channels);
   const size_t row = static_cast<size_t>(in.width) * in.channels;
-  pool.parallelFor(in.height, [&](int y0, int y1) {
-    for (size_t i = y0 * row; i < y1 * row; ++i) out.f[i] = 1.0f / (1.0f + std::exp(-in.f[i]));
-  });
+  pool.parallelFor(
+      in.height,
+      [&](int y0, int y1) {
+        for (size_t i = y0 * row; i < y1 * row; ++i) out.f[i] = 1.0f / (1.0f + std::exp(-in.f[i]));
+      },
+      static_cast<double>(row) * 10);
   return out;
 }
 
@@ -272,33 +304,40 @@ Tensor normalizeFacing(const Tensor& in, const Node& n, ThreadPool& pool) {
     sinLambda[x] = std::sin(lambda);
     cosLambda[x] = std::cos(lambda);
   }
-  pool.parallelFor(in.height, [&](int y0, int y1) {
-    for (int y = y0; y < y1; ++y) {
-      const double phi = pi * (y + 0.5) / in.height - pi / 2;
-      const double cosPhi = std::cos(phi), sinPhi = std::sin(phi);
-      for (int x = 0; x < in.width; ++x) {
-        // Directions rounded to float from double, as the PyTorch model does.
-        const float d[3] = {static_cast<float>(cosPhi * sinLambda[x]), static_cast<float>(sinPhi),
-                            static_cast<float>(cosPhi * cosLambda[x])};
-        const float* v = in.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
-        const float norm = std::max(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), n.eps);
-        float u[3] = {v[0] / norm, v[1] / norm, v[2] / norm};
-        const float facing = u[0] * d[0] + u[1] * d[1] + u[2] * d[2] > 0 ? -1.0f : 1.0f;
-        float* o = out.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
-        for (int c = 0; c < 3; ++c) o[c] = u[c] * facing;
-      }
-    }
-  });
+  pool.parallelFor(
+      in.height,
+      [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+          const double phi = pi * (y + 0.5) / in.height - pi / 2;
+          const double cosPhi = std::cos(phi), sinPhi = std::sin(phi);
+          for (int x = 0; x < in.width; ++x) {
+            // Directions rounded to float from double, as the PyTorch model does.
+            const float d[3] = {static_cast<float>(cosPhi * sinLambda[x]),
+                                static_cast<float>(sinPhi),
+                                static_cast<float>(cosPhi * cosLambda[x])};
+            const float* v = in.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
+            const float norm = std::max(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), n.eps);
+            float u[3] = {v[0] / norm, v[1] / norm, v[2] / norm};
+            const float facing = u[0] * d[0] + u[1] * d[1] + u[2] * d[2] > 0 ? -1.0f : 1.0f;
+            float* o = out.f.data() + (static_cast<size_t>(y) * in.width + x) * 3;
+            for (int c = 0; c < 3; ++c) o[c] = u[c] * facing;
+          }
+        }
+      },
+      static_cast<double>(in.width) * 20);
   return out;
 }
 
 Tensor quantize(const Tensor& in, const Node& n, ThreadPool& pool) {
   Tensor out = Tensor::makeQuantized(in.height, in.width, in.channels, n.outQ);
   const size_t row = static_cast<size_t>(in.width) * in.channels;
-  pool.parallelFor(in.height, [&](int y0, int y1) {
-    for (size_t i = y0 * row; i < y1 * row; ++i)
-      out.u8[i] = fixed::quantizeValue(in.f[i], n.outQ.scale, n.outQ.zeroPoint);
-  });
+  pool.parallelFor(
+      in.height,
+      [&](int y0, int y1) {
+        for (size_t i = y0 * row; i < y1 * row; ++i)
+          out.u8[i] = fixed::quantizeValue(in.f[i], n.outQ.scale, n.outQ.zeroPoint);
+      },
+      static_cast<double>(row) * 4);
   return out;
 }
 

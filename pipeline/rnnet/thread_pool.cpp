@@ -61,16 +61,21 @@ void ThreadPool::workerLoop() {
   }
 }
 
-void ThreadPool::parallelFor(int count, const std::function<void(int, int)>& body) {
+void ThreadPool::parallelFor(int count, const std::function<void(int, int)>& body,
+                             double workPerItem) {
   if (count <= 0) return;
-  if (threads_ == 1 || count == 1) {
+  constexpr double kMinWorkPerChunk = 50000;  // ~10-50 us: above the cost of a wake-up
+  const double chunksWorthIt = count * workPerItem / kMinWorkPerChunk;
+  const int chunks = static_cast<int>(
+      std::min<double>({static_cast<double>(count), 4.0 * threads_, chunksWorthIt}));
+  if (threads_ == 1 || chunks <= 1) {
     body(0, count);
     return;
   }
   auto job = std::make_shared<Job>();
   job->body = &body;
   job->count = count;
-  job->chunks = std::min(count, 4 * threads_);
+  job->chunks = chunks;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = job;

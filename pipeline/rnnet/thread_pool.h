@@ -23,8 +23,10 @@ class ThreadPool {
   // Calls body(begin, end) on disjoint contiguous ranges covering [0, count) and returns when
   // all are done. Ranges are claimed dynamically (a few per thread), so a worker that the OS
   // has not scheduled yet never holds the caller up: the caller takes the remaining ranges.
-  // An exception from a body is rethrown here.
-  void parallelFor(int count, const std::function<void(int begin, int end)>& body);
+  // An exception from a body is rethrown here. workPerItem (rough operations per index)
+  // keeps small jobs on the calling thread: waking workers costs more than it saves there.
+  void parallelFor(int count, const std::function<void(int begin, int end)>& body,
+                   double workPerItem = 1e9);
 
  private:
   struct Job;
