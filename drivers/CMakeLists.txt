@@ -26,6 +26,11 @@ add_library(rig_drivers_v4l2 STATIC
 target_link_libraries(rig_drivers_v4l2 PUBLIC rig_drivers PRIVATE opencv_imgcodecs opencv_imgproc
   PkgConfig::LIBV4L2)
 
+add_library(rig_drivers_usb STATIC
+  usb/libusb_bus.cpp
+)
+target_link_libraries(rig_drivers_usb PUBLIC rig_drivers Threads::Threads PRIVATE PkgConfig::LIBUSB)
+
 # Samsung Gear 360 (2017): protocol framing, the stream demuxer, the camera over USB.
 add_library(rig_drivers_gear360 STATIC
   gear360/chunk_demuxer.cpp

@@ -24,3 +24,6 @@ endif()
 rig_add_test(drivers_gear360_camera_test
   SOURCES gear360_camera_test.cpp
   LIBS rig_drivers_fake rig_drivers_gear360)
+rig_add_test(drivers_usb_test
+  SOURCES usb_test.cpp
+  LIBS rig_drivers_usb rig_drivers_gear360)
