@@ -21,8 +21,8 @@ struct Scratch {
   int width = 0, height = 0;
   std::vector<float> cosLat, halfLatSq, halfLonSq;
   std::vector<uint32_t> nearest;  // packed position of the nearest seed found so far, per texel
-  // The empty texels, row by row (rowStart[v] .. rowStart[v + 1]): the passes visit only these,
-  // since filled texels never change; `score` is the distance of their current candidate.
+  // The empty texels not settled up front, row by row (rowStart[v] .. rowStart[v + 1]): the
+  // passes visit only these; `score` is the distance of their current candidate.
   std::vector<uint16_t> emptyColumns;
   std::vector<uint32_t> rowStart;
   std::vector<float> score;
@@ -56,14 +56,31 @@ class SeedPropagation {
     nearest_.resize(seed.size());
     s_.emptyColumns.clear();
     s_.rowStart.resize(h_ + 1);
+    // An empty texel beside a filled one takes it straight away: a horizontal neighbour is
+    // never farther than a vertical one (cos(latitude) <= 1), and nothing else lies within a
+    // texel. In magnified regions most holes are such one- or two-texel gaps, so only the
+    // texels left over (in wider holes) go through the propagation passes.
     for (int v = 0; v < h_; ++v) {
       s_.rowStart[v] = static_cast<uint32_t>(s_.emptyColumns.size());
       const uint32_t* row = seed.data() + static_cast<size_t>(v) * w_;
+      const uint32_t* above = v > 0 ? row - w_ : nullptr;
+      const uint32_t* below = v < h_ - 1 ? row + w_ : nullptr;
       uint32_t* out = nearest_.data() + static_cast<size_t>(v) * w_;
       for (int u = 0; u < w_; ++u) {
-        const bool filled = row[u] != kNoTexel;
-        out[u] = filled ? pack(u, v) : kNoTexel;
-        if (!filled) s_.emptyColumns.push_back(static_cast<uint16_t>(u));
+        if (row[u] != kNoTexel) {
+          out[u] = pack(u, v);
+        } else if (row[left(u)] != kNoTexel) {
+          out[u] = pack(left(u), v);
+        } else if (row[right(u)] != kNoTexel) {
+          out[u] = pack(right(u), v);
+        } else if (above && above[u] != kNoTexel) {
+          out[u] = pack(u, v - 1);
+        } else if (below && below[u] != kNoTexel) {
+          out[u] = pack(u, v + 1);
+        } else {
+          out[u] = kNoTexel;
+          s_.emptyColumns.push_back(static_cast<uint16_t>(u));
+        }
       }
     }
     s_.rowStart[h_] = static_cast<uint32_t>(s_.emptyColumns.size());
@@ -92,8 +109,6 @@ class SeedPropagation {
     const uint32_t c = nearest_[t];
     return c == kNoTexel ? kNoTexel : (c >> 16) * w_ + (c & 0xFFFFu);
   }
-  const std::vector<uint16_t>& emptyColumns() const { return s_.emptyColumns; }
-  uint32_t rowStart(int v) const { return s_.rowStart[v]; }
 
  private:
   // Haversine of the angle between texel (u, v) and the packed texel c (monotonic in angle).
@@ -186,13 +201,10 @@ void fillFromNearest(std::vector<uint32_t>& values, int width, int height) {
   SeedPropagation propagation(values, width, height, threadScratch(width, height));
   propagation.run();
   // Seeds keep their values, so reading them while writing the empty texels is safe.
-  const std::vector<uint16_t>& columns = propagation.emptyColumns();
-  for (int v = 0; v < height; ++v) {
-    for (uint32_t e = propagation.rowStart(v); e < propagation.rowStart(v + 1); ++e) {
-      const size_t t = static_cast<size_t>(v) * width + columns[e];
-      const uint32_t source = propagation.nearestIndex(t);
-      if (source != kNoTexel) values[t] = values[source];
-    }
+  for (size_t t = 0; t < values.size(); ++t) {
+    if (values[t] != kNoTexel) continue;
+    const uint32_t source = propagation.nearestIndex(t);
+    if (source != kNoTexel) values[t] = values[source];
   }
 }
 

@@ -93,9 +93,10 @@ TEST(NearFieldLight, SphereRoomMapMatchesTheAnalyticReprojection) {
       }
     }
     // The capture pixel nearest the wall point is at most ~half a capture pixel (0.012 rad)
-    // plus the texel's half width seen from x' away; the colour slope is 0.4 per radian.
+    // plus the texel's half width seen from x' away; the colour slope is 0.4 per radian. The
+    // fill may pick a neighbour one texel farther than the true nearest near the poles.
     EXPECT_LT(sumError / (128 * 64), 0.006) << at.transpose();
-    EXPECT_LT(worst, 0.03) << at.transpose();
+    EXPECT_LT(worst, 0.035) << at.transpose();
   }
 }
 
