@@ -25,6 +25,9 @@ pkg_check_modules(LIBV4L2 QUIET IMPORTED_TARGET libv4l2)
 rig_require(LIBV4L2_FOUND "libv4l2" libv4l-dev)
 pkg_check_modules(LIBGPIOD QUIET IMPORTED_TARGET libgpiod>=1.6)
 rig_require(LIBGPIOD_FOUND "libgpiod 1.6" libgpiod-dev)
+pkg_check_modules(LIBAV QUIET IMPORTED_TARGET libavcodec libavutil libswscale)
+rig_require(LIBAV_FOUND "libavcodec, libavutil, libswscale (FFmpeg)"
+            "libavcodec-dev libavutil-dev libswscale-dev")
 
 find_package(Threads REQUIRED)
 

@@ -39,6 +39,12 @@ add_library(rig_drivers_gear360 STATIC
 )
 target_link_libraries(rig_drivers_gear360 PUBLIC rig_drivers)
 
+# HEVC decoding of the Gear 360 stream (libavcodec).
+add_library(rig_drivers_hevc STATIC
+  gear360/hevc_decoder.cpp
+)
+target_link_libraries(rig_drivers_hevc PUBLIC rig_drivers PRIVATE PkgConfig::LIBAV)
+
 # The recording format (drivers/RECORDING.md).
 add_library(rig_drivers_recording STATIC
   recording/recording.cpp

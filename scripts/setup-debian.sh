@@ -7,7 +7,7 @@ export DEBIAN_FRONTEND=noninteractive
 PACKAGES=(
   build-essential cmake pkg-config ninja-build git clang-format
   libopencv-dev libeigen3-dev libopenexr-dev
-  libusb-1.0-0-dev libv4l-dev libgpiod-dev
+  libusb-1.0-0-dev libv4l-dev libgpiod-dev libavcodec-dev libavutil-dev libswscale-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
 )
 missing=()

@@ -22,8 +22,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set_tests_properties(fuzz_chunk_demuxer PROPERTIES LABELS fuzz)
 endif()
 rig_add_test(drivers_gear360_camera_test
-  SOURCES gear360_camera_test.cpp
-  LIBS rig_drivers_fake rig_drivers_gear360)
+  SOURCES gear360_camera_test.cpp hevc_test_clip.cpp
+  LIBS rig_drivers_fake rig_drivers_gear360 rig_drivers_hevc PkgConfig::LIBAV)
 rig_add_test(drivers_usb_test
   SOURCES usb_test.cpp
   LIBS rig_drivers_usb rig_drivers_gear360)

@@ -155,3 +155,43 @@ TEST_F(Gear360Test, UnplugMidStreamIsACleanErrorAndReplugRecovers) {
 
 }  // namespace
 }  // namespace rig::drivers
+
+// The HEVC path end to end: a clip encoded now, streamed by the simulated camera, demuxed and
+// decoded by the driver.
+#include "drivers/gear360/hevc_decoder.h"
+#include "tests/drivers/hevc_test_clip.h"
+
+namespace rig::drivers {
+namespace {
+
+TEST_F(Gear360Test, DecodesTheHevcStreamToPictures) {
+  constexpr int kFrames = 10, kWidth = 128, kHeight = 64;
+  SimulatedGear360Config config;
+  config.videoPackets = testing::encodeHevcClip(kFrames, kWidth, kHeight);
+  if (config.videoPackets.size() != size_t(kFrames)) {
+    GTEST_SKIP() << "no libx265 encoder in this libavcodec to make the test clip";
+  }
+  config.maxTransfer = 700;  // access units split over many transfers
+  plugCamera(config);
+  int error = 0;
+  std::string chosen;
+  auto decoder = makeHevcDecoder(error, &chosen);
+  ASSERT_TRUE(decoder) << error;
+  Gear360Camera camera(bus, {}, std::move(decoder), clock);
+  ASSERT_EQ(camera.open(), 0);
+  ASSERT_EQ(camera.configure({FrameEncoding::Hevc, 1920, 960, 30}), 0);
+  ASSERT_EQ(camera.start(), 0);
+  for (int k = 0; k < kFrames; ++k) {
+    Frame frame;
+    ASSERT_EQ(camera.nextFrame(frame, 1000), 0) << k;
+    ASSERT_EQ(frame.image.size(), cv::Size(kWidth, kHeight)) << k;
+    const double meanError =
+        cv::norm(frame.image, testing::testPicture(k, kWidth, kHeight), cv::NORM_L1) /
+        (kWidth * kHeight * 3);
+    EXPECT_LT(meanError, 12) << "frame " << k << " decoded with " << chosen;
+    EXPECT_FALSE(frame.encoded.empty());
+  }
+}
+
+}  // namespace
+}  // namespace rig::drivers
