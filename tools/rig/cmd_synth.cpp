@@ -109,7 +109,7 @@ int runSynth(int argc, char** argv) {
       .value("lens-misalignment", "DEG", "max random tilt of each lens", "0.5")
       .value("bottom-rotation", "RX,RY,RZ", "rig misalignment: bottom camera rotation vector (rad)",
              "0,0,0")
-      .value("supersample", "N", "N x N samples per pixel for images", "2")
+      .value("supersample", "N", "N x N samples per pixel for images", "3")
       .value("threads", "N", "worker threads", std::to_string(defaultThreads));
   if (!options.parse(static_cast<int>(args.size()), args.data())) return 0;
 
@@ -160,6 +160,7 @@ int runSynth(int argc, char** argv) {
   synth.supersample = static_cast<int>(boundedInteger(options, "supersample", 1, 8));
   synth.threads = static_cast<int>(boundedInteger(options, "threads", 1, 64));
 
+  rig::synth::checkOutputDirectory(options.text("out"));
   const rig::synth::SynthResult result = rig::synth::synthesize(synth);
   rig::synth::writeSynthOutput(result, synth, options.text("out"));
   std::cout << "rig synth: wrote " << options.text("out") << " (seed " << synth.seed << ", "

@@ -48,16 +48,16 @@ Eigen::Matrix3d tangentFrame(const Primitive& p, const Eigen::Vector3d& normal) 
 
 }  // namespace
 
-Eigen::Vector3d surfaceAlbedo(const Scene& scene, const Hit& hit) {
+Eigen::Vector3d surfaceAlbedo(const Scene& scene, const Hit& hit, double footprint) {
   const Primitive& p = scene.primitives[hit.primitive];
   if (p.emits()) return Eigen::Vector3d::Ones();
   const Material& m = scene.materials[p.material];
-  if (m.pattern == Pattern::Board) return albedo(m, hit.localPoint, hit.st);
+  if (m.pattern == Pattern::Board) return albedo(m, hit.localPoint, hit.st, footprint);
   if (p.shape == Shape::Quad) {
     // Shell quads use coordinates anchored at the world origin, so patterns continue across
     // the seams of an L-shaped floor and between coplanar quads.
     const Eigen::Vector3d rotated = p.rotation.transpose() * hit.point;
-    return albedo(m, hit.point, rotated.head<2>());
+    return albedo(m, hit.point, rotated.head<2>(), footprint);
   }
   // Solid patterns (wood grain) run along the longest side of the piece.
   Eigen::Vector3d solid = hit.localPoint;
@@ -65,7 +65,7 @@ Eigen::Vector3d surfaceAlbedo(const Scene& scene, const Hit& hit) {
   p.half.maxCoeff(&longest);
   if (p.shape == Shape::Box && longest != 0) std::swap(solid[0], solid[longest]);
   const Eigen::Vector2d face = hit.st.cwiseProduct(p.patchSize(hit.patch));
-  return albedo(m, solid + p.centre * 0.37, face);
+  return albedo(m, solid + p.centre * 0.37, face, footprint);
 }
 
 LightMap::LightMap(const Scene& scene, const LightMapSettings& settings) : scene_(scene) {
@@ -83,7 +83,9 @@ LightMap::LightMap(const Scene& scene, const LightMapSettings& settings) : scene
     at.localPoint = p.rotation.transpose() * (at.point - p.centre);
     at.patch = fine_.patch[i];
     at.st = fine_.st[i];
-    albedo_[i] = surfaceAlbedo(scene_, at).cast<float>();
+    // The gather reads albedo per texel, so it is band-limited to the texel size.
+    const double texel = isShell(p) ? settings.roomTexel : settings.objectTexel;
+    albedo_[i] = surfaceAlbedo(scene_, at, texel).cast<float>();
     direct_[i] = directAt(fine_.point[i], fine_.normal[i], settings.lightSamplesPerAxis);
   });
   const int m = static_cast<int>(coarse_.point.size());

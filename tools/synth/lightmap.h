@@ -61,7 +61,8 @@ class LightMap {
   std::vector<Eigen::Vector3f> indirect_;         // on coarse_, all bounces
 };
 
-// Albedo of a hit from its material (emitters: 1, see renderer.h).
-Eigen::Vector3d surfaceAlbedo(const Scene& scene, const Hit& hit);
+// Albedo of a hit from its material (emitters: 1, see renderer.h), band-limited to a sample
+// footprint of `footprint` metres.
+Eigen::Vector3d surfaceAlbedo(const Scene& scene, const Hit& hit, double footprint);
 
 }  // namespace rig::synth

@@ -42,22 +42,36 @@ uint32_t cell(double x) {
   return static_cast<uint32_t>(static_cast<int32_t>(std::floor(x)));
 }
 
-Eigen::Vector3d paint(const Material& m, const Eigen::Vector3d& p) {
-  const double n = fractalNoise(p * 6.0, m.seed, 3);
+// An edge of nominal softness `width` drawn by a footprint `fp`: widened to the footprint, with
+// its strength scaled down so that the line keeps its average darkness (no aliasing, no shift
+// in mean colour as the image resolution changes).
+struct SoftLine {
+  double width, strength;
+  SoftLine(double nominal, double fp)
+      : width(std::max(nominal, fp)), strength(nominal / std::max(nominal, fp)) {}
+  // 1 on the line, 0 away from it; `distance` from the line centre in metres.
+  double at(double distance) const { return strength * (1.0 - smoothstep(0.0, width, distance)); }
+};
+
+Eigen::Vector3d paint(const Material& m, const Eigen::Vector3d& p, double fp) {
+  const double n = fractalNoise(p * 6.0, m.seed, 3, fp * 6.0);
   return m.base * (0.94 + 0.12 * n);
 }
 
-Eigen::Vector3d wood(const Material& m, const Eigen::Vector3d& p) {
+Eigen::Vector3d wood(const Material& m, const Eigen::Vector3d& p, double fp) {
   // Rings around an axis parallel to x, off the piece so the rings show as curved bands.
   const Eigen::Vector3d q(p.x(), p.y() + 0.31, p.z() + 0.17);
-  const double warp = fractalNoise({q.x() * 0.8, q.y() * 4.0, q.z() * 4.0}, m.seed, 3);
+  const double warp = fractalNoise({q.x() * 0.8, q.y() * 4.0, q.z() * 4.0}, m.seed, 3, fp * 4.0);
   const double rings = fract(std::hypot(q.y(), q.z()) / m.scale + 2.0 * warp);
-  const double band = smoothstep(0.55, 0.95, rings);
-  const double grain = fractalNoise({q.x() * 3.0, q.y() * 90.0, q.z() * 90.0}, m.seed + 7, 2);
+  // Fine rings fade to their mean (0.25) once the footprint approaches the ring spacing.
+  const double keep = detailWeight(m.scale, fp);
+  const double band = 0.25 + keep * (smoothstep(0.55, 0.95, rings) - 0.25);
+  const double grain =
+      fractalNoise({q.x() * 3.0, q.y() * 90.0, q.z() * 90.0}, m.seed + 7, 2, fp * 90.0);
   return mixColour(m.base, m.accent, 0.75 * band) * (0.88 + 0.24 * grain);
 }
 
-Eigen::Vector3d planks(const Material& m, const Eigen::Vector2d& f) {
+Eigen::Vector3d planks(const Material& m, const Eigen::Vector2d& f, double fp) {
   const double width = m.scale, length = 6.0 * m.scale + 0.6;
   const double row = f.y() / width;
   const uint32_t rowId = cell(row);
@@ -65,83 +79,104 @@ Eigen::Vector3d planks(const Material& m, const Eigen::Vector2d& f) {
   const uint32_t boardId = cell(along);
   const double tint = 0.8 + 0.4 * hashUnit(rowId, boardId, m.seed, 1);
   const double grainNoise =
-      fractalNoise({f.x() * 1.5, f.y() * 25.0, rowId * 3.1 + boardId * 1.7}, m.seed, 3);
-  const double streaks = 0.5 + 0.5 * std::sin(f.y() * 180.0 + 10.0 * grainNoise);
+      fractalNoise({f.x() * 1.5, f.y() * 25.0, rowId * 3.1 + boardId * 1.7}, m.seed, 3, fp * 25.0);
+  const double streakKeep = detailWeight(2.0 * kPi / 180.0, fp);
+  const double streaks = 0.5 + 0.5 * streakKeep * std::sin(f.y() * 180.0 + 10.0 * grainNoise);
   Eigen::Vector3d colour = mixColour(m.base, m.accent, 0.5 * streaks * grainNoise + 0.2);
-  // Joints: ~3 mm dark lines between boards, soft so they do not alias.
-  const double jointAcross = distanceToLine(row) * width;
-  const double jointAlong = distanceToLine(along) * length;
+  // Joints: ~3 mm dark lines between boards.
+  const SoftLine line(0.003, fp);
   const double joint =
-      1.0 - std::min(smoothstep(0.0, 0.003, jointAcross), smoothstep(0.0, 0.003, jointAlong));
+      std::max(line.at(distanceToLine(row) * width), line.at(distanceToLine(along) * length));
   return colour * tint * (1.0 - 0.55 * joint);
 }
 
-Eigen::Vector3d tiles(const Material& m, const Eigen::Vector2d& f) {
+Eigen::Vector3d tiles(const Material& m, const Eigen::Vector2d& f, double fp) {
   const double size = m.scale;
   const double gu = distanceToLine(f.x() / size) * size, gv = distanceToLine(f.y() / size) * size;
-  const double grout = 1.0 - smoothstep(0.003, 0.006, std::min(gu, gv));
+  const SoftLine line(0.005, fp);
+  const double grout = line.at(std::min(gu, gv));
   const double tint = 0.9 + 0.2 * hashUnit(cell(f.x() / size), cell(f.y() / size), m.seed);
-  const double mottle = fractalNoise({f.x() * 12.0, f.y() * 12.0, 0.5}, m.seed, 3);
+  const double mottle = fractalNoise({f.x() * 12.0, f.y() * 12.0, 0.5}, m.seed, 3, fp * 12.0);
   const Eigen::Vector3d tile = m.base * tint * (0.93 + 0.14 * mottle);
   return mixColour(tile, m.accent, grout);
 }
 
-Eigen::Vector3d fabric(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f) {
+Eigen::Vector3d fabric(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f,
+                       double fp) {
   const double period = m.scale;
-  const double warp = 0.5 + 0.5 * std::sin(2.0 * kPi * f.x() / period);
-  const double weft = 0.5 + 0.5 * std::sin(2.0 * kPi * f.y() / period);
+  const double keep = detailWeight(period, fp);
+  const double warp = 0.5 + 0.5 * keep * std::sin(2.0 * kPi * f.x() / period);
+  const double weft = 0.5 + 0.5 * keep * std::sin(2.0 * kPi * f.y() / period);
   const bool over = (cell(f.x() / period) + cell(f.y() / period)) % 2 == 0;
-  const double weave = over ? warp : weft;
-  const double slub = fractalNoise(p * 15.0, m.seed, 3);
-  const double heather = fractalNoise(p * 60.0, m.seed + 3, 2);
+  const double weave = 0.5 + keep * ((over ? warp : weft) - 0.5);
+  const double slub = fractalNoise(p * 15.0, m.seed, 3, fp * 15.0);
+  const double heather = fractalNoise(p * 60.0, m.seed + 3, 2, fp * 60.0);
   const Eigen::Vector3d colour = mixColour(m.base, m.accent, 0.25 * heather);
   return colour * (0.8 + 0.15 * weave + 0.2 * (slub - 0.5));
 }
 
-Eigen::Vector3d stripes(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f) {
-  const double x = fract(f.x() / m.scale);
-  const double band = smoothstep(0.0, 0.02, x) * (1.0 - smoothstep(0.38, 0.40, x));
-  const double thin = 1.0 - smoothstep(0.0, 0.012, std::fabs(x - 0.7));
+Eigen::Vector3d stripes(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f,
+                        double fp) {
+  const double x = fract(f.x() / m.scale) * m.scale;  // metres into the period
+  const double edge = std::max(0.004, fp);
+  const double band =
+      smoothstep(0.0, edge, x) * (1.0 - smoothstep(0.38 * m.scale, 0.38 * m.scale + edge, x));
+  const double thin = SoftLine(0.003, fp).at(std::fabs(x - 0.7 * m.scale));
   const Eigen::Vector3d colour =
       mixColour(mixColour(m.base, m.accent, band), m.accent * 0.7 + m.base * 0.3, thin);
-  return colour * (0.95 + 0.1 * fractalNoise(p * 5.0, m.seed, 2));
+  return colour * (0.95 + 0.1 * fractalNoise(p * 5.0, m.seed, 2, fp * 5.0));
 }
 
-Eigen::Vector3d checkers(const Material& m, const Eigen::Vector2d& f) {
-  const double x = f.x() / m.scale, y = f.y() / m.scale;
-  const double edge = std::min(distanceToLine(x), distanceToLine(y)) * m.scale;
-  const bool odd = (cell(x) + cell(y)) % 2 == 1;
-  const double soft = smoothstep(0.0, 0.003, edge);
-  const Eigen::Vector3d mid = 0.5 * (m.base + m.accent);
-  return mixColour(mid, odd ? m.accent : m.base, soft);
+// Soft 0/1 square wave of period 2 * size: 0 on even cells, 1 on odd, blended over the
+// footprint at each edge.
+double softParity(double x, double size, double fp) {
+  const double cellCoordinate = x / size;
+  const double toEdge = distanceToLine(cellCoordinate) * size;
+  const double hard = cell(cellCoordinate) % 2 == 1 ? 1.0 : 0.0;
+  const double blend = smoothstep(0.0, std::max(fp, 1e-4), toEdge);
+  return 0.5 + (hard - 0.5) * blend;
 }
 
-Eigen::Vector3d wallpaper(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f) {
-  const double x = fract(f.x() / m.scale) - 0.5, y = fract(f.y() / (1.4 * m.scale)) - 0.5;
-  const double diamond = std::fabs(x) + std::fabs(y) * 0.9;
-  const double ring = 1.0 - smoothstep(0.015, 0.03, std::fabs(diamond - 0.32));
-  const double dot = 1.0 - smoothstep(0.06, 0.08, std::hypot(x, y));
+Eigen::Vector3d checkers(const Material& m, const Eigen::Vector2d& f, double fp) {
+  const double a = softParity(f.x(), m.scale, fp), b = softParity(f.y(), m.scale, fp);
+  const double odd = a + b - 2.0 * a * b;  // soft xor
+  return mixColour(m.base, m.accent, odd);
+}
+
+Eigen::Vector3d wallpaper(const Material& m, const Eigen::Vector3d& p, const Eigen::Vector2d& f,
+                          double fp) {
+  const double w = m.scale, h = 1.4 * m.scale;
+  const double x = (fract(f.x() / w) - 0.5) * w, y = (fract(f.y() / h) - 0.5) * h;  // metres
+  const double diamond = std::fabs(x) / w + std::fabs(y) / h * 0.9;
+  const double ring = SoftLine(0.02 * w, fp).at(std::fabs(diamond - 0.32) * w);
+  const double edge = std::max(0.02 * w, fp);
+  const double dot = 1.0 - smoothstep(0.06 * w, 0.06 * w + edge, std::hypot(x, y));
   const double corner =
-      1.0 - smoothstep(0.05, 0.07, std::hypot(0.5 - std::fabs(x), 0.5 - std::fabs(y)));
+      1.0 - smoothstep(0.05 * w, 0.05 * w + edge,
+                       std::hypot(0.5 * w - std::fabs(x), 0.5 * h - std::fabs(y)));
   const double motif = std::max({ring, dot, corner * 0.8});
-  return mixColour(m.base, m.accent, motif) * (0.95 + 0.1 * fractalNoise(p * 4.0, m.seed, 2));
+  return mixColour(m.base, m.accent, motif) *
+         (0.95 + 0.1 * fractalNoise(p * 4.0, m.seed, 2, fp * 4.0));
 }
 
-Eigen::Vector3d marble(const Material& m, const Eigen::Vector3d& p) {
-  const double turbulence = fractalNoise(p * (2.0 / m.scale), m.seed, 5);
+Eigen::Vector3d marble(const Material& m, const Eigen::Vector3d& p, double fp) {
+  const double frequency = 2.0 / m.scale;
+  const double turbulence = fractalNoise(p * frequency, m.seed, 5, fp * frequency);
   const double t = std::sin((p.x() + 0.6 * p.y() + 0.3 * p.z()) / m.scale * 3.0 + 8.0 * turbulence);
-  const double vein = std::pow(1.0 - std::fabs(t), 6.0);
-  const double cloud = fractalNoise(p * 3.0, m.seed + 5, 3);
+  const double veinKeep = detailWeight(0.3 * m.scale, fp);
+  const double vein = 0.15 + veinKeep * (std::pow(1.0 - std::fabs(t), 6.0) - 0.15);
+  const double cloud = fractalNoise(p * 3.0, m.seed + 5, 3, fp * 3.0);
   return mixColour(m.base * (0.92 + 0.1 * cloud), m.accent, 0.8 * vein);
 }
 
-Eigen::Vector3d carpet(const Material& m, const Eigen::Vector3d& p) {
-  const double pile = fractalNoise(p * 40.0, m.seed, 3);
-  const double fleck = smoothstep(0.62, 0.72, fractalNoise(p * 25.0, m.seed + 9, 2));
+Eigen::Vector3d carpet(const Material& m, const Eigen::Vector3d& p, double fp) {
+  const double pile = fractalNoise(p * 40.0, m.seed, 3, fp * 40.0);
+  const double fleckNoise = fractalNoise(p * 25.0, m.seed + 9, 2, fp * 25.0);
+  const double fleck = smoothstep(0.62, 0.72, fleckNoise);
   return mixColour(m.base * (0.75 + 0.5 * pile), m.accent, 0.6 * fleck);
 }
 
-Eigen::Vector3d board(const Material& m, const Eigen::Vector3d& p) {
+Eigen::Vector3d board(const Material& m, const Eigen::Vector3d& p, double fp) {
   // Board coordinates: inner corner (i, j) at (i * S, j * S); the primitive is centred on the
   // corner grid, so shift the local point back to that origin.
   const double s = m.scale;
@@ -150,8 +185,10 @@ Eigen::Vector3d board(const Material& m, const Eigen::Vector3d& p) {
   const Eigen::Vector3d white = Eigen::Vector3d::Constant(0.8);
   const Eigen::Vector3d black = Eigen::Vector3d::Constant(0.03);
   if (x < -s || y < -s || x > m.boardColumns * s || y > m.boardRows * s) return white;
-  const bool dark = (cell(x / s) + cell(y / s)) % 2 == 0;
-  return dark ? black : white;
+  // Square (i, j) = [(i-1) s, i s] x [(j-1) s, j s] is dark when i + j is even.
+  const double a = softParity(x, s, fp), b = softParity(y, s, fp);
+  const double light = a + b - 2.0 * a * b;
+  return mixColour(black, white, light);
 }
 
 template <size_t N>
@@ -253,42 +290,42 @@ const char* patternName(Pattern pattern) {
   return "unknown";
 }
 
-Eigen::Vector3d albedo(const Material& m, const Eigen::Vector3d& local,
-                       const Eigen::Vector2d& face) {
+Eigen::Vector3d albedo(const Material& m, const Eigen::Vector3d& local, const Eigen::Vector2d& face,
+                       double fp) {
   Eigen::Vector3d a = m.base;
   switch (m.pattern) {
     case Pattern::Paint:
-      a = paint(m, local);
+      a = paint(m, local, fp);
       break;
     case Pattern::Wood:
-      a = wood(m, local);
+      a = wood(m, local, fp);
       break;
     case Pattern::Planks:
-      a = planks(m, face);
+      a = planks(m, face, fp);
       break;
     case Pattern::Tiles:
-      a = tiles(m, face);
+      a = tiles(m, face, fp);
       break;
     case Pattern::Fabric:
-      a = fabric(m, local, face);
+      a = fabric(m, local, face, fp);
       break;
     case Pattern::Stripes:
-      a = stripes(m, local, face);
+      a = stripes(m, local, face, fp);
       break;
     case Pattern::Checkers:
-      a = checkers(m, face);
+      a = checkers(m, face, fp);
       break;
     case Pattern::Wallpaper:
-      a = wallpaper(m, local, face);
+      a = wallpaper(m, local, face, fp);
       break;
     case Pattern::Marble:
-      a = marble(m, local);
+      a = marble(m, local, fp);
       break;
     case Pattern::Carpet:
-      a = carpet(m, local);
+      a = carpet(m, local, fp);
       break;
     case Pattern::Board:
-      a = board(m, local);
+      a = board(m, local, fp);
       break;
   }
   return a.cwiseMax(0.0).cwiseMin(0.95);

@@ -37,9 +37,11 @@ struct Material {
 };
 
 // Linear albedo in [0, 1]. `local` is the point in the primitive's local frame (solid patterns
-// such as wood and marble), `face` the point on the face in metres (2D patterns such as tiles).
+// such as wood and marble), `face` the point on the face in metres (2D patterns such as tiles),
+// `footprint` the width in metres of the surface area one sample stands for: detail finer than
+// it is faded to its mean (band limiting), so the texture does not alias.
 Eigen::Vector3d albedo(const Material& material, const Eigen::Vector3d& local,
-                       const Eigen::Vector2d& face);
+                       const Eigen::Vector2d& face, double footprint);
 
 // Material factories drawing colours from realistic palettes.
 Material randomWallMaterial(std::mt19937& rng);

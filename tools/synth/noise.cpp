@@ -1,6 +1,7 @@
 // Seeded lattice value noise for the procedural textures.
 #include "tools/synth/noise.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rig::synth {
@@ -51,10 +52,17 @@ double valueNoise(const Eigen::Vector3d& p, uint32_t seed) {
   return lerp(lerp(x00, x10, ty), lerp(x01, x11, ty), tz);
 }
 
-double fractalNoise(const Eigen::Vector3d& p, uint32_t seed, int octaves) {
+double detailWeight(double period, double footprint) {
+  return std::clamp(2.0 - 2.0 * footprint / (0.5 * period), 0.0, 1.0);
+}
+
+double fractalNoise(const Eigen::Vector3d& p, uint32_t seed, int octaves, double footprint) {
   double sum = 0.0, amplitude = 1.0, total = 0.0, frequency = 1.0;
   for (int i = 0; i < octaves; ++i) {
-    sum += amplitude * valueNoise(p * frequency, seed + 101U * static_cast<uint32_t>(i));
+    const double keep = detailWeight(1.0 / frequency, footprint);
+    const double value =
+        keep > 0.0 ? valueNoise(p * frequency, seed + 101U * static_cast<uint32_t>(i)) : 0.5;
+    sum += amplitude * (0.5 + keep * (value - 0.5));
     total += amplitude;
     amplitude *= 0.5;
     frequency *= 2.0;

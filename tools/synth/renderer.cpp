@@ -1,28 +1,38 @@
 // Camera rendering: ray casting through the scene and light map lookups.
 #include "tools/synth/renderer.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "tools/synth/parallel.h"
 
 namespace rig::synth {
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 struct Sample {
   Eigen::Vector3f reflectance = Eigen::Vector3f::Zero();
   Eigen::Vector3f shading = Eigen::Vector3f::Zero();
 };
 
-Sample shade(const Scene& scene, const LightMap& lights, const Ray& ray, Hit* hitOut) {
+// `sampleAngle` is the angular spacing of the samples (radians), which with the distance and
+// the obliquity of the surface gives the footprint the texture is band-limited to.
+Sample shade(const Scene& scene, const LightMap& lights, const Ray& ray, double sampleAngle) {
   Sample sample;
   const auto hit = scene.bvh.closestHit(ray, 1e-6, 1e30);
   if (!hit) return sample;
-  if (hitOut) *hitOut = *hit;
   const Primitive& p = scene.primitives[hit->primitive];
   if (p.emits()) {
     sample.reflectance = Eigen::Vector3f::Ones();
     sample.shading = p.emission;
   } else {
-    sample.reflectance = surfaceAlbedo(scene, *hit).cast<float>();
+    // Obliquity stretches the footprint along one axis; an isotropic filter uses a bounded
+    // stretch so grazing floors blur a little rather than alias.
+    const double obliquity = std::max(std::fabs(hit->normal.dot(ray.direction)), 0.3);
+    const double footprint = hit->distance * sampleAngle / obliquity;
+    sample.reflectance = surfaceAlbedo(scene, *hit, footprint).cast<float>();
     sample.shading = lights.shading(*hit);
   }
   return sample;
@@ -47,6 +57,7 @@ EquirectLayers renderEquirect(const Scene& scene, const LightMap& lights, const 
   }
   const int n = settings.supersample;
   const float weight = 1.f / static_cast<float>(n * n);
+  const double sampleAngle = kPi / grid.height / n;
   parallelFor(grid.height, settings.threads, 1, [&](int v) {
     for (int u = 0; u < grid.width; ++u) {
       Eigen::Vector3f radiance = Eigen::Vector3f::Zero(), reflectance = radiance,
@@ -55,7 +66,7 @@ EquirectLayers renderEquirect(const Scene& scene, const LightMap& lights, const 
         for (int i = 0; i < n; ++i) {
           const double du = (i + 0.5) / n - 0.5, dv = (j + 0.5) / n - 0.5;
           const Ray ray{view.origin, view.rotation * grid.direction(u + du, v + dv)};
-          const Sample s = shade(scene, lights, ray, nullptr);
+          const Sample s = shade(scene, lights, ray, sampleAngle);
           radiance += s.reflectance.cwiseProduct(s.shading);
           reflectance += s.reflectance;
           shading += s.shading;
@@ -88,6 +99,7 @@ cv::Mat renderFisheye(const Scene& scene, const LightMap& lights, const CameraVi
   cv::Mat frame(size, 2 * size, CV_32FC3);
   const int n = settings.supersample;
   const float weight = 1.f / static_cast<float>(n * n);
+  const double sampleAngle = 1.0 / lenses.front.focal / n;
   parallelFor(size, settings.threads, 1, [&](int y) {
     for (int x = 0; x < 2 * size; ++x) {
       const FisheyeLens& lens = x < size ? lenses.front : lenses.rear;
@@ -97,7 +109,8 @@ cv::Mat renderFisheye(const Scene& scene, const LightMap& lights, const CameraVi
           const Eigen::Vector2d pixel(x + (i + 0.5) / n - 0.5, y + (j + 0.5) / n - 0.5);
           const auto direction = lens.unproject(pixel);
           if (!direction) continue;
-          const Sample s = shade(scene, lights, {view.origin, view.rotation * *direction}, nullptr);
+          const Sample s =
+              shade(scene, lights, {view.origin, view.rotation * *direction}, sampleAngle);
           radiance += s.reflectance.cwiseProduct(s.shading);
         }
       }

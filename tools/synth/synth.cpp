@@ -352,33 +352,63 @@ void writeLayout(const SynthResult& result, const SynthOptions& options, const f
 
 }  // namespace
 
+namespace {
+
+struct OutputPaths {
+  fs::path target, partial;
+};
+
+OutputPaths outputPaths(const std::string& directory) {
+  fs::path target = fs::path(directory).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  if (target.empty()) throw Error("output folder name is empty");
+  return {target, fs::path(target.string() + ".partial")};
+}
+
+void requireReplaceable(const fs::path& target) {
+  std::error_code ec;
+  if (!fs::exists(target, ec)) return;
+  const bool replaceable = fs::is_directory(target, ec) &&
+                           (fs::is_empty(target, ec) || fs::exists(target / "scene.json", ec));
+  if (!replaceable) throw Error(target.string() + " exists and is not a previous rig synth output");
+}
+
+void createPartial(const fs::path& partial) {
+  std::error_code ec;
+  fs::remove_all(partial, ec);
+  ec.clear();
+  if (!fs::create_directories(partial, ec) || ec) {
+    throw Error("cannot create " + partial.string() + ": " +
+                (ec ? ec.message() : std::string("it already exists")));
+  }
+}
+
+}  // namespace
+
+void checkOutputDirectory(const std::string& directory) {
+  const OutputPaths paths = outputPaths(directory);
+  requireReplaceable(paths.target);
+  createPartial(paths.partial);
+  std::error_code ec;
+  fs::remove_all(paths.partial, ec);
+}
+
 void writeSynthOutput(const SynthResult& result, const SynthOptions& options,
                       const std::string& directory) {
-  const fs::path target = fs::path(directory).lexically_normal();
-  fs::path clean = target;
-  if (clean.filename().empty()) clean = clean.parent_path();
-  const fs::path partial = clean.string() + ".partial";
+  const OutputPaths paths = outputPaths(directory);
+  requireReplaceable(paths.target);
+  createPartial(paths.partial);
   std::error_code ec;
-  if (fs::exists(clean, ec)) {
-    const bool replaceable = fs::is_directory(clean, ec) &&
-                             (fs::is_empty(clean, ec) || fs::exists(clean / "scene.json", ec));
-    if (!replaceable) {
-      throw Error(clean.string() + " exists and is not a previous rig synth output");
-    }
-  }
-  fs::remove_all(partial, ec);
-  if (!fs::create_directories(partial, ec) || ec) {
-    throw Error("cannot create " + partial.string() + ": " + ec.message());
-  }
   try {
-    writeLayout(result, options, partial);
-    if (fs::exists(clean, ec)) fs::remove_all(clean, ec);
-    fs::rename(partial, clean, ec);
-    if (ec)
-      throw Error("cannot rename " + partial.string() + " to " + clean.string() + ": " +
-                  ec.message());
+    writeLayout(result, options, paths.partial);
+    if (fs::exists(paths.target, ec)) fs::remove_all(paths.target, ec);
+    fs::rename(paths.partial, paths.target, ec);
+    if (ec) {
+      throw Error("cannot rename " + paths.partial.string() + " to " + paths.target.string() +
+                  ": " + ec.message());
+    }
   } catch (...) {
-    fs::remove_all(partial, ec);
+    fs::remove_all(paths.partial, ec);
     throw;
   }
 }

@@ -45,7 +45,7 @@ struct SynthOptions {
   std::optional<FisheyeSpec> fisheye;
   Eigen::Vector3d bottomRotation = Eigen::Vector3d::Zero();  // rig misalignment, rotation vector
   int threads = 2;
-  int supersample = 2;
+  int supersample = 3;
   std::optional<LightMapSettings> lightMap;  // default: chosen from the image size
 };
 
@@ -70,6 +70,10 @@ SynthResult synthesize(const SynthOptions& options);
 
 // Automatic exposure: the 90th percentile of the luminance maps to linear 0.604 (sRGB 0.8).
 double autoExposure(const cv::Mat& radiance);
+
+// Fails early (rig::Error naming the path) when `directory` could not be written: called before
+// rendering so a bad --out costs nothing and leaves nothing behind.
+void checkOutputDirectory(const std::string& directory);
 
 // Writes the layout into `directory` via `directory`.partial and a rename, so the directory is
 // complete or absent. An existing directory is replaced only if empty or a previous output.

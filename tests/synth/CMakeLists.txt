@@ -1,0 +1,5 @@
+# Tests of `rig synth`: determinism, physical consistency, stereo warp, probes, fisheye, bad input.
+rig_add_test(synth_tests
+  SOURCES synth_test.cpp warp_test.cpp fisheye_test.cpp cli_test.cpp
+  LIBS rig_synth rig_core)
+add_dependencies(synth_tests rig)
