@@ -17,6 +17,7 @@ struct PackedWeights {
   std::vector<int8_t> bytes;
   std::vector<int16_t> wide;    // kernels that multiply in 16 bits
   std::vector<int32_t> rowSum;  // sum over k of w[o][k]
+  int lanesPerPixel = 0;        // kernel-specific layout tag (AVX-512: pixels share a vector)
 };
 
 // acc[r][o] = sum_k a[r][k] * w[o][k] for r < rows, with a uint8 (rows of paddedDepth bytes,

@@ -20,10 +20,14 @@ constexpr int kLanes = 16;
 
 // Layout: for each block of 16 output channels, for each group of 4 depths, 16 x 4 bytes
 // (channel-major within the group), i.e. exactly one zmm per (block, group).
+// With at most 8 (or 4) output channels, 2 (or 4) pixels share a register: lane l holds
+// channel l % lanesPerPixel, so the 16 lanes are not mostly idle for the narrow full-size
+// layers and the 3-channel heads.
 void packVnni(const int8_t* w, int cout, int depth, PackedWeights& out) {
   out.cout = cout;
   out.depth = depth;
   out.paddedDepth = (depth + 3) / 4 * 4;
+  out.lanesPerPixel = cout <= 4 ? 4 : cout <= 8 ? 8 : 0;
   const int blocks = (cout + kLanes - 1) / kLanes;
   const int groups = out.paddedDepth / 4;
   out.bytes.assign(static_cast<size_t>(blocks) * groups * kLanes * 4, 0);
@@ -31,10 +35,15 @@ void packVnni(const int8_t* w, int cout, int depth, PackedWeights& out) {
   for (int o = 0; o < cout; ++o)
     for (int k = 0; k < depth; ++k) {
       const int8_t v = w[static_cast<size_t>(o) * depth + k];
+      out.rowSum[o] += v;
+      if (out.lanesPerPixel) {
+        for (int lane = o; lane < kLanes; lane += out.lanesPerPixel)
+          out.bytes[((static_cast<size_t>(k / 4)) * kLanes + lane) * 4 + k % 4] = v;
+        continue;
+      }
       const size_t at =
           ((static_cast<size_t>(o / kLanes) * groups + k / 4) * kLanes + o % kLanes) * 4 + k % 4;
       out.bytes[at] = v;
-      out.rowSum[o] += v;
     }
 }
 
@@ -87,7 +96,64 @@ inline void rowTile(const PatchSource& src, int pixel0, const PackedWeights& w, 
   if (b < blocks) tile<Rows, 1>(src, pixel0, w, b, acc);
 }
 
+// Vectors of `Rows` x (16 / lanesPerPixel) pixels; `valid` pixels are real (the rest of the
+// last vector is neither read nor stored).
+template <int Rows>
+inline void sharedTile(const PatchSource& src, int pixel0, int valid, const PackedWeights& w,
+                       int32_t* acc) {
+  const int lanes = w.lanesPerPixel, perVector = kLanes / lanes;
+  const int groupsPerRun = src.run / 4;
+  __m512i sum[Rows];
+  for (int r = 0; r < Rows; ++r) sum[r] = _mm512_setzero_si512();
+  const uint8_t* pixel = src.base + static_cast<size_t>(pixel0) * src.pixelStride;
+  const __mmask16 laneGroup = static_cast<__mmask16>((1u << lanes) - 1);
+  int g = 0;
+  for (int kr = 0; kr < src.kRows; ++kr) {
+    const uint8_t* run = pixel + kr * src.rowStride;
+    for (int j = 0; j < groupsPerRun; ++j, ++g) {
+      const __m512i wv = _mm512_loadu_si512(w.bytes.data() + static_cast<size_t>(g) * 64);
+      for (int r = 0; r < Rows; ++r) {
+        int32_t quad;
+        std::memcpy(&quad, run + static_cast<size_t>(r * perVector) * src.pixelStride + 4 * j, 4);
+        __m512i av = _mm512_set1_epi32(quad);
+        for (int q = 1; q < perVector && r * perVector + q < valid; ++q) {
+          std::memcpy(&quad, run + static_cast<size_t>(r * perVector + q) * src.pixelStride + 4 * j,
+                      4);
+          av = _mm512_mask_set1_epi32(av, static_cast<__mmask16>(laneGroup << (q * lanes)), quad);
+        }
+        sum[r] = _mm512_dpbusd_epi32(sum[r], av, wv);
+      }
+    }
+  }
+  // Lanes l with l % lanes < cout of the first `valid` pixels, packed contiguously.
+  __mmask16 keep = 0;
+  for (int l = 0; l < kLanes; ++l)
+    if (l % lanes < w.cout) keep = static_cast<__mmask16>(keep | (1u << l));
+  for (int r = 0; r < Rows; ++r) {
+    const int first = r * perVector;
+    if (first >= valid) break;
+    const int count = valid - first < perVector ? valid - first : perVector;
+    const __mmask16 mask = static_cast<__mmask16>(keep & ((1u << (count * lanes)) - 1));
+    _mm512_mask_compressstoreu_epi32(acc + static_cast<size_t>(pixel0 + first) * w.cout, mask,
+                                     sum[r]);
+  }
+}
+
+void runShared(const PatchSource& src, int pixels, const PackedWeights& w, int32_t* acc) {
+  constexpr int kRows = 12;
+  const int perVector = kLanes / w.lanesPerPixel;
+  int p = 0;
+  for (; p + kRows * perVector <= pixels; p += kRows * perVector)
+    sharedTile<kRows>(src, p, kRows * perVector, w, acc);
+  for (; p < pixels; p += perVector)
+    sharedTile<1>(src, p, pixels - p < perVector ? pixels - p : perVector, w, acc);
+}
+
 void run(const PatchSource& src, int pixels, const PackedWeights& w, int32_t* acc) {
+  if (w.lanesPerPixel) {
+    runShared(src, pixels, w, acc);
+    return;
+  }
   int p = 0;
   // With one block of channels there are registers for twice the pixels.
   if (w.cout <= kLanes)

@@ -1,6 +1,7 @@
 // The uint8 element-wise operations against real arithmetic and against their own reference.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -50,6 +51,20 @@ TEST(RnnetOps, QuantizedUpsampleIsTheRoundedBilinearValue) {
       const double real = upFloat.f[i] / 0.1 + 7;  // in quantized units
       EXPECT_LE(std::fabs(up.u8[i] - real), 0.5 + 1e-4) << "factor " << factor << " element " << i;
     }
+  }
+}
+
+TEST(RnnetOps, SpecialisedTimesTwoUpsampleEqualsGenericPath) {
+  std::mt19937 rng(3);
+  ThreadPool pool(2);
+  Node n;
+  n.op = OpType::Upsample;
+  n.factor = 2;
+  for (const auto& size :
+       {std::array<int, 3>{1, 1, 1}, {1, 2, 3}, {5, 7, 8}, {16, 32, 8}, {3, 9, 17}}) {
+    const Tensor in = randomQuantized(size[0], size[1], size[2], {0.1f, 7}, rng);
+    EXPECT_EQ(upsample(in, n, pool).u8, upsampleGeneric(in, n, pool).u8)
+        << size[0] << "x" << size[1] << "x" << size[2];
   }
 }
 
