@@ -35,7 +35,7 @@ cv::Mat decodeNormalPng(const cv::Mat& png) {
                         in[u][2] / 255.f * 2.f - 1.f);
       const cv::Vec3f n(-m[2], -m[1], m[0]);
       const float length = std::sqrt(n.dot(n));
-      out[u] = std::fabs(length - 1.f) > 0.3f ? cv::Vec3f(0, 0, 0) : n / length;
+      out[u] = std::fabs(length - 1.f) > kNormalCodeTolerance ? cv::Vec3f(0, 0, 0) : n / length;
     }
   }
   return normals;

@@ -32,5 +32,19 @@ TEST(NormalCodec, AxisMappingMatchesLrg360) {
   EXPECT_EQ(decodeNormalPng(black).at<cv::Vec3f>(0, 0), cv::Vec3f(0, 0, 0));
 }
 
+TEST(NormalCodec, KeepsAntiAliasedCodesAndDropsBlackAndGrey) {
+  // An average of two normals 100 degrees apart (|m| = cos 50 = 0.64) keeps its mean direction.
+  const cv::Vec3f a(0, 0, 1), b(std::sin(100 * M_PI / 180), 0, std::cos(100 * M_PI / 180));
+  cv::Mat blend(1, 3, CV_32FC3);
+  blend.at<cv::Vec3f>(0, 0) = (a + b) * 0.5f;
+  cv::Mat png = encodeNormalPng(blend);
+  png.at<cv::Vec3b>(0, 1) = cv::Vec3b(0, 0, 0);
+  png.at<cv::Vec3b>(0, 2) = cv::Vec3b(128, 128, 128);
+  const cv::Mat decoded = decodeNormalPng(png);
+  EXPECT_GT(decoded.at<cv::Vec3f>(0, 0).dot(cv::normalize((a + b) * 0.5f)), std::cos(M_PI / 180));
+  EXPECT_EQ(decoded.at<cv::Vec3f>(0, 1), cv::Vec3f(0, 0, 0));
+  EXPECT_EQ(decoded.at<cv::Vec3f>(0, 2), cv::Vec3f(0, 0, 0));
+}
+
 }  // namespace
 }  // namespace rig

@@ -245,28 +245,5 @@ TEST_F(EvalLayout, RefusesNon2To1ImagesWrongChannelsAndEmptyFolders) {
   EXPECT_THROW(loadIlluminationMap(in(gt(), "grey.exr")), Error);
 }
 
-TEST(NormalPngForScoring, KeepsAntiAliasedCodesAndDropsBlack) {
-  const cv::Mat normals = normalMap();
-  const cv::Mat png = encodeNormalPng(normals);
-  const cv::Mat ours = decodeNormalPngForScoring(png);
-  const cv::Mat core = decodeNormalPng(png);
-  // Same axis mapping as the core codec wherever the core codec accepts the code.
-  EXPECT_LT(cv::norm(ours, core, cv::NORM_INF), 1e-5);
-  // An average of two normals 100 degrees apart (|m| = cos 50 = 0.64): core drops it, the
-  // scorer keeps its mean direction. Black (|m| = 1.73) and grey (|m| = 0) are no normal.
-  const cv::Vec3f a(0, 0, 1), b(std::sin(100 * M_PI / 180), 0, std::cos(100 * M_PI / 180));
-  cv::Mat blend(1, 3, CV_32FC3);
-  blend.at<cv::Vec3f>(0, 0) = (a + b) * 0.5f;
-  cv::Mat blendPng = encodeNormalPng(blend);
-  blendPng.at<cv::Vec3b>(0, 1) = cv::Vec3b(0, 0, 0);
-  blendPng.at<cv::Vec3b>(0, 2) = cv::Vec3b(128, 128, 128);
-  const cv::Mat decoded = decodeNormalPngForScoring(blendPng);
-  const cv::Vec3f mean = cv::normalize((a + b) * 0.5f);
-  EXPECT_GT(decoded.at<cv::Vec3f>(0, 0).dot(mean), std::cos(1 * M_PI / 180));
-  EXPECT_EQ(decodeNormalPng(blendPng).at<cv::Vec3f>(0, 0), cv::Vec3f(0, 0, 0));
-  EXPECT_EQ(decoded.at<cv::Vec3f>(0, 1), cv::Vec3f(0, 0, 0));
-  EXPECT_EQ(decoded.at<cv::Vec3f>(0, 2), cv::Vec3f(0, 0, 0));
-}
-
 }  // namespace
 }  // namespace rig::eval

@@ -56,40 +56,7 @@ auto namingFiles(const FilePair& files, Compute compute) {
   }
 }
 
-// decodeNormalPng's axis mapping as a matrix (n = A m), read off by decoding the three axis
-// codes, so the mapping itself stays defined in one place (pipeline/core/normal_codec).
-cv::Matx33d normalPngAxisMapping() {
-  cv::Mat axes(1, 3, CV_8UC3, cv::Scalar(128, 128, 128));
-  for (int k = 0; k < 3; ++k) axes.at<cv::Vec3b>(0, k)[k] = 255;
-  const cv::Mat decoded = decodeNormalPng(axes);
-  cv::Matx33d mapping;
-  for (int k = 0; k < 3; ++k) {
-    // Code 128 is 0.0039, not 0: round to the signed permutation the codec implements.
-    const cv::Vec3f column = decoded.at<cv::Vec3f>(0, k);
-    for (int row = 0; row < 3; ++row) mapping(row, k) = std::round(column[row]);
-  }
-  return mapping;
-}
-
 }  // namespace
-
-cv::Mat decodeNormalPngForScoring(const cv::Mat& png) {
-  CV_Assert(png.type() == CV_8UC3);
-  static const cv::Matx33d mapping = normalPngAxisMapping();
-  cv::Mat normals(png.size(), CV_32FC3);
-  for (int v = 0; v < png.rows; ++v) {
-    const auto* in = png.ptr<cv::Vec3b>(v);
-    auto* out = normals.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < png.cols; ++u) {
-      const cv::Vec3d m(in[u][0] / 255.0 * 2 - 1, in[u][1] / 255.0 * 2 - 1,
-                        in[u][2] / 255.0 * 2 - 1);
-      const double length = cv::norm(m);
-      out[u] = std::fabs(length - 1) > kNormalCodeTolerance ? cv::Vec3f(0, 0, 0)
-                                                            : cv::Vec3f(mapping * m / length);
-    }
-  }
-  return normals;
-}
 
 cv::Mat loadDepthMap(const std::string& path) {
   requireExtension(path, {".exr"}, "a depth map");
@@ -101,7 +68,7 @@ cv::Mat loadNormalMap(const std::string& path) {
   if (extensionOf(path) == ".exr") {
     return requireChannels(readExr(path), 3, path, "an RGB normal map");
   }
-  return decodeNormalPngForScoring(requireChannels(readPng(path), 3, path, "an RGB normal PNG"));
+  return decodeNormalPng(requireChannels(readPng(path), 3, path, "an RGB normal PNG"));
 }
 
 cv::Mat loadReflectance(const std::string& path) {

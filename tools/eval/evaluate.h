@@ -22,16 +22,6 @@ cv::Mat loadNormalMap(const std::string& path);
 cv::Mat loadReflectance(const std::string& path);
 cv::Mat loadIlluminationMap(const std::string& path);  // RGB EXR -> CV_32FC3 linear
 
-// Normal PNGs are decoded with rig::decodeNormalPng's axis mapping but a wider validity rule:
-// a code is a normal when | |m| - 1 | <= kNormalCodeTolerance, then normalised. lrg360's
-// normal_gt.png is anti-aliased: silhouette pixels hold averages of two normals, |m| down to
-// ~0.5, and they are real (hard) ground truth. decodeNormalPng's 0.3 drops 1.8% of bedroom's
-// pixels and scores the paper's output_normal.png 0.5 degrees better than the data README;
-// 0.5 reproduces the README (an average of normals more than 120 degrees apart, |m| < 0.5,
-// has no meaningful direction; black, |m| = 1.73, is still "no normal").
-inline constexpr double kNormalCodeTolerance = 0.5;
-cv::Mat decodeNormalPngForScoring(const cv::Mat& png);  // CV_8UC3 RGB -> CV_32FC3, 0 = none
-
 // Throws rig::Error naming both files and sizes unless the images have one size: predictions
 // are never resampled to the ground truth silently.
 void requireSameSize(const cv::Mat& pred, const std::string& predPath, const cv::Mat& gt,
