@@ -27,3 +27,7 @@ rig_add_test(drivers_gear360_camera_test
 rig_add_test(drivers_usb_test
   SOURCES usb_test.cpp
   LIBS rig_drivers_usb rig_drivers_gear360)
+rig_add_test(drivers_cli_test
+  SOURCES cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json opencv_imgcodecs)
+add_dependencies(drivers_cli_test rig)
