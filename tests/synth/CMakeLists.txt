@@ -3,3 +3,4 @@ rig_add_test(synth_tests
   SOURCES synth_test.cpp warp_test.cpp fisheye_test.cpp cli_test.cpp
   LIBS rig_synth rig_core)
 add_dependencies(synth_tests rig)
+rig_add_test(synth_slow_tests SOURCES warp_slow_test.cpp LIBS rig_synth rig_core LABELS slow)

@@ -99,6 +99,8 @@ TEST(Checkerboard, SquaresAppearWhereThePoseSaysAndCornersAlternate) {
   board.rotation = {0.1, -0.2, 0.05};
   board.translation = {-0.15, -0.1, 1.0};
   options.board = board;
+  options.lightMap = defaultLightMapSettings(64, 2);  // lighting is not under test: keep it cheap
+  options.supersample = 1;
   const SynthResult r = synthesize(options);
   const Equirect grid = Equirect::of(r.top.reflectance);
   const Eigen::Matrix3d rotation = rotationFromVector(board.rotation);
