@@ -3,12 +3,14 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 #include "drivers/fake/fake_gpio.h"
 #include "drivers/fake/recording_led.h"
 #include "drivers/fake/scripted_button.h"
 #include "drivers/gpio/button_debouncer.h"
+#include "drivers/gpio/gpio_button.h"
 #include "drivers/gpio/gpio_led.h"
 #include "drivers/log.h"
 
@@ -198,6 +200,28 @@ TEST(GpioLed, OpenFailsCleanlyWhenTheLineCannotBeRequested) {
   const LogSink previous = setLogSink([](LogLevel, const std::string&) {});
   EXPECT_EQ(led.open(), -EBUSY);
   setLogSink(previous);
+}
+
+}  // namespace
+}  // namespace rig::drivers
+
+namespace rig::drivers {
+namespace {
+
+// On the box: RIG_TEST_GPIO_BUTTON=gpiochip0:17 names the button line (active low).
+TEST(RealGpioButton, OpensTheConfiguredLine) {
+  const char* line = std::getenv("RIG_TEST_GPIO_BUTTON");
+  if (!line) GTEST_SKIP() << "set RIG_TEST_GPIO_BUTTON=CHIP:OFFSET to test a real button line";
+  const std::string text = line;
+  const size_t colon = text.rfind(':');
+  ASSERT_NE(colon, std::string::npos) << "RIG_TEST_GPIO_BUTTON must be CHIP:OFFSET";
+  GpioButton button(
+      makeGpiodInputLine(text.substr(0, colon), unsigned(std::stoul(text.substr(colon + 1)))),
+      true);
+  ASSERT_EQ(button.open(), 0);
+  ButtonEvent event;
+  const int status = button.waitEvent(event, 10);
+  EXPECT_TRUE(status == 0 || status == -EAGAIN) << status;
 }
 
 }  // namespace

@@ -263,3 +263,34 @@ TEST(FakeV4l2, EnforcesTheKernelsOrderingRules) {
 
 }  // namespace
 }  // namespace rig::drivers
+
+namespace rig::drivers {
+namespace {
+
+// On a machine with a UVC camera: the same driver on the real kernel.
+TEST(RealV4l2Camera, StreamsFromTheFirstCaptureNodeWhenAttached) {
+  V4l2System& system = realV4l2System();
+  const LogSink previous = setLogSink([](LogLevel, const std::string&) {});
+  std::unique_ptr<V4l2Camera> camera;
+  for (const std::string& node : system.videoNodes()) {
+    auto candidate = std::make_unique<V4l2Camera>(node, system);
+    if (candidate->open() == 0 && !candidate->modes().empty()) {
+      camera = std::move(candidate);
+      break;
+    }
+  }
+  setLogSink(previous);
+  if (!camera) GTEST_SKIP() << "no V4L2 capture device attached";
+  const CameraMode mode = camera->modes().front();
+  ASSERT_EQ(camera->configure(mode), 0);
+  ASSERT_EQ(camera->start(), 0);
+  Frame frame;
+  int status = -EAGAIN;
+  for (int i = 0; i < 5 && status != 0; ++i) status = camera->nextFrame(frame, 2000);
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(frame.image.size(), cv::Size(mode.width, mode.height));
+  EXPECT_GT(frame.monotonicNs, 0);
+}
+
+}  // namespace
+}  // namespace rig::drivers
