@@ -189,7 +189,11 @@ class LibusbBus final : public UsbBus {
   void removeHotplug(int handle) override {
     if (!context_) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (hotplugs_.erase(handle)) libusb_hotplug_deregister_callback(context_.get(), handle);
+    auto it = hotplugs_.find(handle);
+    if (it == hotplugs_.end()) return;
+    // Deregistered before its callback object goes, so the event thread never sees it freed.
+    libusb_hotplug_deregister_callback(context_.get(), handle);
+    hotplugs_.erase(it);
   }
 
   std::unique_ptr<UsbTransport> openDevice(const std::string& portPath, int interfaceNumber,

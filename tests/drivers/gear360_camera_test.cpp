@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <cstdio>
 
 #include "drivers/fake/fake_clock.h"
 #include "drivers/fake/fake_usb_bus.h"
@@ -82,6 +83,25 @@ TEST_F(Gear360Test, SwitchesModeConfiguresAndStreamsChunkedVideo) {
   std::string reply;
   ASSERT_EQ(camera.command(gear360::kOpticalMetadataCommand, reply), 0);
   EXPECT_FALSE(reply.empty());
+}
+
+TEST_F(Gear360Test, TheModeSwitchIsSeenAsLeaveThenArriveOnTheSamePort) {
+  std::vector<std::string> seen;
+  const int handle = bus.addHotplug(gear360::kVendorId, 0, [&](const UsbDeviceInfo& d, bool in) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%s %04x %s", in ? "arrived" : "left", d.productId,
+                  d.portPath.c_str());
+    seen.push_back(text);
+  });
+  ASSERT_GE(handle, 0);
+  plugCamera();
+  Gear360Camera camera(bus, {}, nullptr, clock);
+  ASSERT_EQ(camera.open(), 0);
+  EXPECT_EQ(seen, (std::vector<std::string>{"arrived 6860 1-1.2", "left 6860 1-1.2",
+                                            "arrived a50c 1-1.2"}));
+  bus.removeHotplug(handle);
+  bus.unplug("1-1.2");
+  EXPECT_EQ(seen.size(), 3u) << "no callback after removeHotplug";
 }
 
 TEST_F(Gear360Test, AlreadyInVr360ModeSkipsTheSwitch) {
