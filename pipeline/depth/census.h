@@ -9,8 +9,9 @@
 namespace rig::depth {
 
 // Census window: kCensusWidth along the disparity direction (x of the transposed image) by
-// kCensusHeight across it; 9 x 7 = 63 comparisons fit one 64-bit word.
-constexpr int kCensusWidth = 9;
+// kCensusHeight across it; 7 x 7 = 49 comparisons fit one 64-bit word. Measured on lrg360,
+// 7 x 7 beat 9 x 7 (bedroom AbsRel 0.074 against 0.080), 5 x 5 and 11 x 5.
+constexpr int kCensusWidth = 7;
 constexpr int kCensusHeight = 7;
 constexpr int kMaxCensusCost = kCensusWidth * kCensusHeight;
 
