@@ -57,7 +57,9 @@ class RoomBuilder {
     const int windows = uniformInt(rng_, 0, 2);
     for (int i = 0; i < windows; ++i) addWindow();
     if (uniform(rng_) < 0.6) addRug();
-    const int pieces = uniformInt(rng_, 4, 9);
+    // Bigger rooms get more furniture so they do not look empty.
+    const double area = scene_.room.extent.x() * scene_.room.extent.y();
+    const int pieces = uniformInt(rng_, 4, 8) + static_cast<int>(area / 10.0);
     for (int i = 0; i < pieces; ++i) addFurniture();
     const int small = uniformInt(rng_, 1, 4);
     for (int i = 0; i < small; ++i) addSmallThing();
