@@ -1,4 +1,5 @@
 // `rig capture`: grabs one synchronized top/bottom pair from live cameras or a recording.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -38,7 +39,10 @@ int runCapture(int argc, char** argv) {
       .value("bottom", "DEV", "live bottom camera (V4L2 node)")
       .value("frames", "N", "give up after this many frames per camera", "60")
       .value("after-ms", "MS", "skip pairs earlier than this after the first frame", "0")
-      .value("max-skew-ms", "MS", "largest accepted top/bottom skew (default: half a frame)");
+      .value("max-skew-ms", "MS", "largest accepted top/bottom skew (default: half a frame)")
+      .value("exposure", "N", "manual exposure for both cameras, in 100 us units")
+      .value("gain", "G", "manual gain for both cameras")
+      .value("white-balance", "K", "lock both cameras' white balance at K kelvin");
   if (!options.parse(argc, argv)) return 0;
   const bool live = options.has("top") || options.has("bottom");
   if (live == options.has("replay")) {
@@ -69,6 +73,24 @@ int runCapture(int argc, char** argv) {
   }
   rig::cli::startCamera(*cameras[0], "top");
   rig::cli::startCamera(*cameras[1], "bottom");
+  // The same manual settings on both, so the pair matches photometrically.
+  rig::drivers::CameraControls controls;
+  if (options.has("exposure")) {
+    controls.autoExposure = false;
+    controls.exposureTime100us = static_cast<int>(options.integer("exposure"));
+  }
+  if (options.has("gain")) controls.gain = static_cast<int>(options.integer("gain"));
+  if (options.has("white-balance")) {
+    controls.autoWhiteBalance = false;
+    controls.whiteBalanceKelvin = static_cast<int>(options.integer("white-balance"));
+  }
+  const char* roleNames[2] = {"top", "bottom"};
+  for (int i = 0; i < 2; ++i) {
+    if (int e = cameras[i]->setControls(controls)) {
+      throw rig::Error(std::string(roleNames[i]) + " camera " + cameras[i]->identity().node +
+                       ": cannot set exposure/gain/white balance: " + std::strerror(-e));
+    }
+  }
   double fps = cameras[0]->modes().front().fps;
   if (!(fps > 0)) fps = 15;
   const double maxSkewMs = options.has("max-skew-ms") ? options.positive("max-skew-ms") : 500 / fps;
