@@ -221,6 +221,11 @@ uint32_t FakeV4l2System::framesProduced(const std::string& path) const {
   return it == devices_.end() ? 0 : it->second->produced;
 }
 
+void FakeV4l2System::produceFrames(const std::string& path) {
+  auto it = devices_.find(path);
+  if (it != devices_.end()) it->second->produceUntil(clock_.nowNs());
+}
+
 int FakeV4l2System::open(const std::string& path, int flags) {
   auto it = devices_.find(path);
   if (it == devices_.end() || !it->second->plugged) return -ENOENT;

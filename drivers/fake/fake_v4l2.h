@@ -58,6 +58,9 @@ class FakeV4l2System final : public V4l2System {
   int mappedBuffers() const { return mappedCount_; }
   int controlValue(const std::string& path, uint32_t id) const;
   uint32_t framesProduced(const std::string& path) const;
+  // Captures the frames due by now into queued buffers (what the kernel does in the
+  // background), so a benchmark can keep that work out of its timing.
+  void produceFrames(const std::string& path);
 
   int open(const std::string& path, int flags) override;
   int close(int fd) override;
