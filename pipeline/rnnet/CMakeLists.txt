@@ -11,6 +11,7 @@ add_library(rig_rnnet
   model_file.cpp
   ops.cpp
   quantize.cpp
+  tensor.cpp
   thread_pool.cpp
 )
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

@@ -56,15 +56,17 @@ class PaddedWindow {
       return;
     }
     const int end = std::min((y1 - 1) * n.stride + n.k, h + 2 * n.pad);
-    local_.resize(static_cast<size_t>(end - begin_) * rowElements_);
-    padRows(in.data(), h, w, c, n.pad, fill, begin_, end, local_.data());
-    base_ = local_.data();
+    // Worker-local scratch that keeps its pages between calls (every row is overwritten).
+    thread_local std::vector<T> scratch;
+    const size_t size = static_cast<size_t>(end - begin_) * rowElements_;
+    if (scratch.size() < size) scratch.resize(size);
+    padRows(in.data(), h, w, c, n.pad, fill, begin_, end, scratch.data());
+    base_ = scratch.data();
   }
   const T* row(int py) const { return base_ + static_cast<size_t>(py - begin_) * rowElements_; }
   size_t rowElements() const { return rowElements_; }
 
  private:
-  std::vector<T> local_;
   const T* base_ = nullptr;
   size_t rowElements_;
   int begin_;

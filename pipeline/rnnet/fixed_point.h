@@ -122,13 +122,16 @@ inline uint8_t quantizedAdd(uint8_t a, uint8_t b, const AddParams& p) {
   return static_cast<uint8_t>(std::clamp(out, p.lo, int32_t{255}));
 }
 
-// Float -> uint8 activation: round half away from zero (std::lround), clamped to [0, 255].
-// Non-finite inputs are clamped first (NaN becomes the zero point) so lround is always defined.
+// Float -> uint8 activation: x / scale rounded half away from zero (as std::lround, done with
+// a truncation and an exact fraction test so it inlines), plus the zero point, clamped to
+// [0, 255]. Non-finite inputs are clamped first (NaN becomes the zero point).
 inline uint8_t quantizeValue(float x, float scale, int32_t zeroPoint) {
   double scaled = static_cast<double>(x) / scale;
   scaled = std::isnan(scaled) ? 0.0 : std::clamp(scaled, -1e6, 1e6);
-  const long q = std::lround(scaled) + zeroPoint;
-  return static_cast<uint8_t>(std::clamp<long>(q, 0, 255));
+  auto q = static_cast<int32_t>(scaled);  // towards zero
+  const double fraction = scaled - q;      // exact for |scaled| <= 1e6
+  q += fraction >= 0.5 ? 1 : fraction <= -0.5 ? -1 : 0;
+  return static_cast<uint8_t>(std::clamp<int32_t>(q + zeroPoint, 0, 255));
 }
 
 }  // namespace rig::rnnet::fixed

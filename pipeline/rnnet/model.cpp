@@ -1,6 +1,7 @@
 // Execution of an RN-Net graph: nodes in order, values freed after their last use.
 #include "pipeline/rnnet/model.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "pipeline/core/error.h"
@@ -30,6 +31,8 @@ Model Model::fromGraph(Graph graph) {
     for (int in : graph.nodes[i].inputs) m.lastUse_[in] = static_cast<int>(i);
   m.graph_ = std::move(graph);
   m.plansMutex_ = std::make_unique<std::mutex>();
+  m.runMutex_ = std::make_unique<std::mutex>();
+  m.recycler_ = std::make_unique<TensorRecycler>();
   return m;
 }
 
@@ -65,7 +68,11 @@ std::pair<Tensor, Tensor> Model::runTensor(const Tensor& input, const RunOptions
                 std::to_string(divisor_));
   const Int8Kernel* kernel = isInt8() ? &selectKernel(options.kernel) : nullptr;
   const Plans& plans = plansFor(kernel);
-  ThreadPool pool(options.threads);
+  std::lock_guard<std::mutex> runLock(*runMutex_);
+  if (!pool_ || pool_->threads() != std::max(1, options.threads))
+    pool_ = std::make_unique<ThreadPool>(options.threads);
+  ThreadPool& pool = *pool_;
+  const TensorRecycler::Scope recycling(recycler_.get());
 
   std::vector<Tensor> values(graph_.numValues);
   values[graph_.input] = input;
@@ -91,8 +98,11 @@ std::pair<Tensor, Tensor> Model::runTensor(const Tensor& input, const RunOptions
     if (options.observer) options.observer(n.output, out);
     values[n.output] = std::move(out);
     for (int in : n.inputs)
-      if (lastUse_[in] == static_cast<int>(i) && in != graph_.reflectance && in != graph_.normal)
+      if (lastUse_[in] == static_cast<int>(i) && in != graph_.reflectance && in != graph_.normal) {
+        recycler_->give(std::move(values[in].f));
+        recycler_->give(std::move(values[in].u8));
         values[in] = Tensor();
+      }
   }
   return {std::move(values[graph_.reflectance]), std::move(values[graph_.normal])};
 }

@@ -12,6 +12,7 @@
 #include "pipeline/rnnet/graph.h"
 #include "pipeline/rnnet/int8_kernel.h"
 #include "pipeline/rnnet/tensor.h"
+#include "pipeline/rnnet/thread_pool.h"
 
 namespace rig::rnnet {
 
@@ -46,6 +47,8 @@ class Model {
   Prediction run(const cv::Mat& rgb, const cv::Mat& depth, const RunOptions& options = {}) const;
 
   // The same on an NHWC float input tensor; returns {reflectance, normal} tensors.
+  // Runs on one Model are serialised (they share its worker threads and buffers); use one
+  // Model per concurrent caller.
   std::pair<Tensor, Tensor> runTensor(const Tensor& input, const RunOptions& options) const;
 
  private:
@@ -59,6 +62,10 @@ class Model {
   int divisor_ = 1;
   mutable std::unique_ptr<std::mutex> plansMutex_;
   mutable std::map<const Int8Kernel*, std::unique_ptr<Plans>> plans_;
+  // Kept between runs: the worker threads and the freed activation buffers.
+  mutable std::unique_ptr<std::mutex> runMutex_;
+  mutable std::unique_ptr<ThreadPool> pool_;
+  mutable std::unique_ptr<TensorRecycler> recycler_;
 };
 
 // Packs RGB + depth into the 4-channel NHWC input tensor.

@@ -127,7 +127,7 @@ namespace {
 // (i - 1, i) as (1, 3), column 2i + 1 blends (i, i + 1) as (3, 1), clamped at the ends (the
 // same taps and weights as linearTaps for factor 2). Rows the same way; the sum of 16ths is
 // rounded half up, exactly as the generic path.
-void widenRowTimesTwo(const uint8_t* row, int w, int c, uint16_t* out) {
+void widenRowTimesTwo(const uint8_t* __restrict row, int w, int c, uint16_t* __restrict out) {
   for (int i = 0; i < w; ++i) {
     const uint8_t* left = row + static_cast<size_t>(i > 0 ? i - 1 : 0) * c;
     const uint8_t* mid = row + static_cast<size_t>(i) * c;
@@ -145,17 +145,29 @@ Tensor upsampleTimesTwo(const Tensor& in, ThreadPool& pool) {
   const int h = in.height, w = in.width, c = in.channels;
   Tensor out = Tensor::makeQuantized(2 * h, 2 * w, c, in.q);
   const size_t rowOut = static_cast<size_t>(2 * w) * c, rowIn = static_cast<size_t>(w) * c;
+  const uint8_t* src = in.u8.data();
+  uint8_t* dst = out.u8.data();
   pool.parallelFor(
       2 * h,
       [&](int y0, int y1) {
-        std::vector<uint16_t> near(rowOut), far(rowOut);
+        // Each input row is widened once: three slots hold rows i - 1, i, i + 1.
+        std::vector<uint16_t> slots(3 * rowOut);
+        int held[3] = {-1, -1, -1};
+        auto widened = [&](int row) {
+          uint16_t* slot = slots.data() + static_cast<size_t>(row % 3) * rowOut;
+          if (held[row % 3] != row) {
+            widenRowTimesTwo(src + row * rowIn, w, c, slot);
+            held[row % 3] = row;
+          }
+          return static_cast<const uint16_t*>(slot);
+        };
         for (int oy = y0; oy < y1; ++oy) {
           const int i = oy / 2;
           // Even rows take row i - 1 with weight 1, odd rows row i + 1; row i has weight 3.
           const int other = oy % 2 == 0 ? std::max(i - 1, 0) : std::min(i + 1, h - 1);
-          widenRowTimesTwo(in.u8.data() + i * rowIn, w, c, near.data());
-          widenRowTimesTwo(in.u8.data() + other * rowIn, w, c, far.data());
-          uint8_t* o = out.u8.data() + oy * rowOut;
+          const uint16_t* __restrict near = widened(i);
+          const uint16_t* __restrict far = widened(other);
+          uint8_t* __restrict o = dst + oy * rowOut;
           for (size_t j = 0; j < rowOut; ++j)
             o[j] = static_cast<uint8_t>((3 * near[j] + far[j] + 8) >> 4);
         }
@@ -240,31 +252,46 @@ Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool) {
     Tensor out = Tensor::makeQuantized(a.height, a.width, a.channels, n.outQ);
     const fixed::AddParams p = fixed::makeAddParams(
         a.q.scale, a.q.zeroPoint, b.q.scale, b.q.zeroPoint, n.outQ.scale, n.outQ.zeroPoint, n.relu);
-    // The result depends only on the two bytes: for big tensors a 256 x 256 table of
-    // quantizedAdd itself is faster and, being made of the same function, exact.
+    // quantizedAdd splits into per-input terms (functions of one byte each) and one final
+    // rescale of their sum, so two 256-entry tables of the terms give the same result; for big
+    // tensors a 256 x 256 table of the whole function is faster still. All three are exact.
+    int32_t scaled1[256], scaled2[256];
+    for (int v = 0; v < 256; ++v) {
+      scaled1[v] = fixed::multiplyByQuantizedMultiplier(
+          (v - p.zeroPoint1) * (1 << fixed::kAddLeftShift), p.input1.multiplier, p.input1.shift);
+      scaled2[v] = fixed::multiplyByQuantizedMultiplier(
+          (v - p.zeroPoint2) * (1 << fixed::kAddLeftShift), p.input2.multiplier, p.input2.shift);
+    }
+    auto finish = [&p](int32_t sum) {
+      const int32_t v =
+          fixed::multiplyByQuantizedMultiplier(sum, p.output.multiplier, p.output.shift) +
+          p.outZeroPoint;
+      return static_cast<uint8_t>(std::clamp(v, p.lo, int32_t{255}));
+    };
     const size_t elements = a.elements();
     std::vector<uint8_t> table;
-    if (elements >= 4 * 65536) {
+    if (elements >= 2 * 65536) {
       table.resize(65536);
       pool.parallelFor(
           256,
           [&](int a0, int a1) {
             for (int x = a0; x < a1; ++x)
-              for (int y = 0; y < 256; ++y)
-                table[x * 256 + y] =
-                    fixed::quantizedAdd(static_cast<uint8_t>(x), static_cast<uint8_t>(y), p);
+              for (int y = 0; y < 256; ++y) table[x * 256 + y] = finish(scaled1[x] + scaled2[y]);
           },
-          256.0 * 256 * 20);
+          256.0 * 8);
     }
+    const uint8_t* __restrict pa = a.u8.data();
+    const uint8_t* __restrict pb = b.u8.data();
+    const uint8_t* __restrict lookup = table.data();
+    uint8_t* __restrict po = out.u8.data();
     pool.parallelFor(
         rows,
         [&](int y0, int y1) {
           const size_t begin = y0 * rowElements, end = y1 * rowElements;
-          if (!table.empty()) {
-            for (size_t i = begin; i < end; ++i) out.u8[i] = table[a.u8[i] * 256 + b.u8[i]];
+          if (lookup) {
+            for (size_t i = begin; i < end; ++i) po[i] = lookup[pa[i] * 256 + pb[i]];
           } else {
-            for (size_t i = begin; i < end; ++i)
-              out.u8[i] = fixed::quantizedAdd(a.u8[i], b.u8[i], p);
+            for (size_t i = begin; i < end; ++i) po[i] = finish(scaled1[pa[i]] + scaled2[pb[i]]);
           }
         },
         static_cast<double>(rowElements));
@@ -334,8 +361,10 @@ Tensor quantize(const Tensor& in, const Node& n, ThreadPool& pool) {
   pool.parallelFor(
       in.height,
       [&](int y0, int y1) {
+        const float* __restrict src = in.f.data();
+        uint8_t* __restrict dst = out.u8.data();
         for (size_t i = y0 * row; i < y1 * row; ++i)
-          out.u8[i] = fixed::quantizeValue(in.f[i], n.outQ.scale, n.outQ.zeroPoint);
+          dst[i] = fixed::quantizeValue(src[i], n.outQ.scale, n.outQ.zeroPoint);
       },
       static_cast<double>(row) * 4);
   return out;

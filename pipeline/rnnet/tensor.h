@@ -2,11 +2,44 @@
 #pragma once
 
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 #include "pipeline/rnnet/graph.h"
 
 namespace rig::rnnet {
+
+// Keeps the storage of freed tensors for the next ones of a run (and of later runs), so big
+// activations do not return to the OS and fault their pages in again each time (which costs
+// more than the arithmetic of the cheap full-resolution layers). Model::runTensor installs one
+// on its thread for the duration of a run; Tensor::make* take from it when installed.
+class TensorRecycler {
+ public:
+  std::vector<float> takeFloats(size_t n);
+  std::vector<uint8_t> takeBytes(size_t n);
+  void give(std::vector<float>&& v);
+  void give(std::vector<uint8_t>&& v);
+
+  // Installs `recycler` for the calling thread until the scope ends.
+  class Scope {
+   public:
+    explicit Scope(TensorRecycler* recycler);
+    ~Scope();
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    TensorRecycler* previous_;
+  };
+  static TensorRecycler* current();
+
+ private:
+  template <typename T>
+  static std::vector<T> take(std::vector<std::vector<T>>& free, size_t n);
+  std::mutex mutex_;
+  std::vector<std::vector<float>> floats_;
+  std::vector<std::vector<uint8_t>> bytes_;
+};
 
 struct Tensor {
   int height = 0, width = 0, channels = 0;
@@ -16,14 +49,9 @@ struct Tensor {
   std::vector<uint8_t> u8;  // quantized data, [y][x][c]
 
   size_t elements() const { return static_cast<size_t>(height) * width * channels; }
-  static Tensor makeFloat(int h, int w, int c) {
-    Tensor t{h, w, c, false, {}, std::vector<float>(static_cast<size_t>(h) * w * c), {}};
-    return t;
-  }
-  static Tensor makeQuantized(int h, int w, int c, QuantParams q) {
-    Tensor t{h, w, c, true, q, {}, std::vector<uint8_t>(static_cast<size_t>(h) * w * c)};
-    return t;
-  }
+  // Zero-filled.
+  static Tensor makeFloat(int h, int w, int c);
+  static Tensor makeQuantized(int h, int w, int c, QuantParams q);
 };
 
 }  // namespace rig::rnnet

@@ -34,6 +34,21 @@ TEST(RnnetOps, QuantizedAddTablePathEqualsDirectPath) {
     ASSERT_EQ(sum.u8[i], fixed::quantizedAdd(a.u8[i], b.u8[i], p)) << i;
 }
 
+TEST(RnnetOps, QuantizedAddSmallTensorPathEqualsDefinition) {
+  std::mt19937 rng(4);
+  Node n;
+  n.op = OpType::Add;
+  n.relu = false;
+  n.outQ = {0.02f, 128};
+  ThreadPool pool(1);
+  const Tensor a = randomQuantized(9, 10, 3, {0.013f, 3}, rng);
+  const Tensor b = randomQuantized(9, 10, 3, {0.029f, 250}, rng);
+  const Tensor sum = add(a, b, n, pool);
+  const fixed::AddParams p = fixed::makeAddParams(0.013f, 3, 0.029f, 250, 0.02f, 128, false);
+  for (size_t i = 0; i < sum.u8.size(); ++i)
+    ASSERT_EQ(sum.u8[i], fixed::quantizedAdd(a.u8[i], b.u8[i], p)) << i;
+}
+
 TEST(RnnetOps, QuantizedUpsampleIsTheRoundedBilinearValue) {
   std::mt19937 rng(2);
   ThreadPool pool(1);
