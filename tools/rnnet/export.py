@@ -116,7 +116,7 @@ class RawOutputs(torch.nn.Module):
 
 def export_onnx(model, path, h, w):
     import onnx
-    x = torch.zeros(1, 4, h, w)
+    x = torch.zeros(1, model.input_scale.shape[1], h, w)
     tmp = path + ".tmp"
     torch.onnx.export(RawOutputs(model), x, tmp, opset_version=11, input_names=["input"],
                       output_names=["reflectance", "normal"], do_constant_folding=True)

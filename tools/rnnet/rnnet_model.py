@@ -145,18 +145,27 @@ class RNNet(nn.Module):
     def __init__(self, config=PUBLISHED_CONFIG):
         super().__init__()
         self.config = config
-        self.full = UNet(config["full"])
-        self.quarter = UNet(config["quarter"])
-        self.register_buffer("input_scale", torch.tensor(config["input_scale"]).view(1, 4, 1, 1))
-        self.register_buffer("input_shift", torch.tensor(config["input_shift"]).view(1, 4, 1, 1))
+        cin = config.get("input_channels", 4)
+        self.full = UNet(config["full"], cin)
+        self.quarter = UNet(config["quarter"], cin)
+        self.register_buffer("input_scale", torch.tensor(config["input_scale"]).view(1, cin, 1, 1))
+        self.register_buffer("input_shift", torch.tensor(config["input_shift"]).view(1, cin, 1, 1))
+        # Optional {"channels": [c0, c1, c2], "gain": g}: g * those raw input channels (a normal
+        # estimate from the depth, tools/rnnet/geometry.py) are added to the normal before it
+        # is normalised, so the nets learn a correction of the geometric normal.
+        self.normal_base = config.get("normal_base")
 
     def raw(self, x):
         """Pre-activation (reflectance, normal), both (n, 3, h, w)."""
+        raw_input = x
         x = x * self.input_scale + self.input_shift
         r1, n1 = self.full(x)
         rq, nq = self.quarter(F.avg_pool2d(x, 4))
         up4 = lambda t: F.interpolate(t, scale_factor=4, mode="bilinear", align_corners=False)
-        return up4(rq) + r1, up4(nq) + n1
+        n = up4(nq) + n1
+        if self.normal_base:
+            n = n + self.normal_base["gain"] * raw_input[:, self.normal_base["channels"]]
+        return up4(rq) + r1, n
 
     def forward(self, x):
         r, n = self.raw(x)
@@ -241,9 +250,17 @@ class GraphEmitter:
         rq, nq = self.unet(q, model.quarter, "quarter")
         r = self.node("add", [self.node("upsample", [rq], factor=4), r1], relu=False)
         n = self.node("add", [self.node("upsample", [nq], factor=4), n1], relu=False)
+        cin = model.input_scale.shape[1]
+        if model.normal_base:
+            # A fixed 1x1 float convolution outside both nets selects the base channels.
+            select = torch.zeros(3, 1, 1, cin)
+            for o, c in enumerate(model.normal_base["channels"]):
+                select[o, 0, 0, c] = model.normal_base["gain"]
+            base = self.conv(0, select, torch.zeros(3), 1, False)
+            n = self.node("add", [n, base], relu=False)
         r = self.node("sigmoid", [r])
         n = self.node("normalize_facing", [n], eps=NORMAL_EPS)
-        return {"values": self.next_value, "input": 0, "input_channels": 4,
+        return {"values": self.next_value, "input": 0, "input_channels": cin,
                 "outputs": {"reflectance": r, "normal": n}, "nodes": self.nodes}
 
 
@@ -260,7 +277,7 @@ def count_macs(model, h, w):
 
     handles = [m.register_forward_hook(hook) for m in model.modules() if isinstance(m, nn.Conv2d)]
     with torch.no_grad():
-        model.raw(torch.zeros(1, 4, h, w))
+        model.raw(torch.zeros(1, model.input_scale.shape[1], h, w))
     for handle in handles:
         handle.remove()
     return total[0]

@@ -1,0 +1,153 @@
+"""RN-Net training data: `rig synth` rooms loaded into memory, panorama augmentations, depth noise.
+
+A room folder (tools/rnnet/render_dataset.sh) holds top.png (8-bit sRGB, the input colour),
+depth.exr (radial metres), normal.exr (camera frame, facing the camera) and reflectance.png
+(8-bit sRGB, the target: `rig eval` scores reflectance on sRGB PNGs). Arrays are channel-first
+float tensors, RGB order (OpenCV reads BGR; flipped here).
+"""
+import math
+import os
+
+os.environ.setdefault("OPENCV_IO_ENABLE_OPENEXR", "1")
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+import torch.nn.functional as F  # noqa: E402
+
+import geometry  # noqa: E402
+
+REQUIRED = ("top.png", "depth.exr", "normal.exr", "reflectance.png")
+
+
+def read_rgb_png(path):
+    img = cv2.imread(path, cv2.IMREAD_COLOR)
+    if img is None:
+        raise RuntimeError(f"cannot read {path}")
+    return torch.from_numpy(np.ascontiguousarray(img[:, :, ::-1].transpose(2, 0, 1)).astype(np.float32) / 255.0)
+
+
+def read_exr(path):
+    img = cv2.imread(path, cv2.IMREAD_UNCHANGED)
+    if img is None:
+        raise RuntimeError(f"cannot read {path}")
+    if img.ndim == 2:
+        return torch.from_numpy(img.astype(np.float32)).unsqueeze(0)
+    return torch.from_numpy(np.ascontiguousarray(img[:, :, ::-1].transpose(2, 0, 1)).astype(np.float32))
+
+
+def load_room(folder):
+    """(rgb, depth, normal, reflectance) tensors of one room, (C, H, W)."""
+    return (read_rgb_png(os.path.join(folder, "top.png")), read_exr(os.path.join(folder, "depth.exr")),
+            read_exr(os.path.join(folder, "normal.exr")), read_rgb_png(os.path.join(folder, "reflectance.png")))
+
+
+def complete_rooms(root):
+    """Sorted room folders under root that have every file training reads (finished renders)."""
+    if not os.path.isdir(root):
+        return []
+    out = []
+    for name in sorted(os.listdir(root)):
+        folder = os.path.join(root, name)
+        if name.endswith(".partial") or not os.path.isdir(folder):
+            continue
+        if all(os.path.isfile(os.path.join(folder, f)) for f in REQUIRED):
+            out.append(folder)
+    return out
+
+
+class RoomPool:
+    """Rooms in memory (float16), topped up from disk while the renderer is still writing."""
+
+    def __init__(self, root):
+        self.root = root
+        self.folders = []
+        self.rooms = []
+
+    def refresh(self):
+        for folder in complete_rooms(self.root):
+            if folder in self.folders:
+                continue
+            try:
+                room = load_room(folder)
+            except RuntimeError:
+                continue  # still being written; next refresh
+            self.folders.append(folder)
+            self.rooms.append(tuple(t.half() for t in room))
+        return len(self.rooms)
+
+
+def srgb_to_linear(c):
+    return torch.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def linear_to_srgb(c):
+    c = torch.clamp(c, 0.0, 1.0)
+    return torch.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)
+
+
+def rotate_yaw(normal, angle):
+    """Normals (3, H, W) of a panorama whose columns were rolled by `angle` radians of longitude."""
+    c, s = math.cos(angle), math.sin(angle)
+    x, y, z = normal[0], normal[1], normal[2]
+    return torch.stack([c * x + s * z, y, -s * x + c * z])
+
+
+def gaussian_blur(x, sigma):
+    """Separable Gaussian blur of (n, 1, h, w), wrapping in width, replicating in height."""
+    radius = max(1, int(3 * sigma))
+    t = torch.arange(-radius, radius + 1, dtype=torch.float32)
+    k = torch.exp(-0.5 * (t / sigma) ** 2)
+    k = k / k.sum()
+    x = F.pad(x, (radius, radius, 0, 0), mode="circular")
+    x = F.conv2d(x, k.view(1, 1, 1, -1))
+    x = F.pad(x, (0, 0, radius, radius), mode="replicate")
+    return F.conv2d(x, k.view(1, 1, -1, 1))
+
+
+def noisy_depth(depth, generator, max_relative=0.03):
+    """The paper's depth augmentation: ground truth plus smoothed Gaussian noise (here relative
+    to depth, blurred by a random 1-6 px Gaussian, std up to max_relative after blurring)."""
+    sigma = float(torch.empty(1).uniform_(1.0, 6.0, generator=generator))
+    noise = gaussian_blur(torch.randn(depth.shape, generator=generator), sigma)
+    noise = noise / torch.clamp(noise.std(), min=1e-6)
+    amount = float(torch.empty(1).uniform_(0.0, max_relative, generator=generator))
+    return depth * (1.0 + amount * noise)
+
+
+def make_input(rgb, depth):
+    """(n, 7, h, w) network input: sRGB RGB, depth (m), normals from the depth."""
+    return torch.cat([rgb, depth, geometry.depth_normals(depth)], 1)
+
+
+def downsample(rgb, depth, normal, reflectance, factor):
+    if factor == 1:
+        return rgb, depth, normal, reflectance
+    pool = lambda t: F.avg_pool2d(t, factor)
+    n = pool(normal)
+    n = n / torch.clamp(torch.linalg.norm(n, dim=1, keepdim=True), min=1e-6)
+    return pool(rgb), pool(depth), n, pool(reflectance)
+
+
+def augmented_batch(pool, batch, factor, generator, noise_probability=0.8):
+    """A training batch (input, reflectance target, normal target) at 1/factor of the render size."""
+    rgbs, depths, normals, refls = [], [], [], []
+    for _ in range(batch):
+        i = int(torch.randint(len(pool.rooms), (1,), generator=generator))
+        rgb, depth, normal, refl = (t.float() for t in pool.rooms[i])
+        w = rgb.shape[2]
+        shift = int(torch.randint(w, (1,), generator=generator))
+        rgb, depth, normal, refl = (torch.roll(t, shift, 2) for t in (rgb, depth, normal, refl))
+        normal = rotate_yaw(normal, shift * 2 * math.pi / w)
+        if float(torch.rand(1, generator=generator)) < 0.5:
+            # Mirror about the x = 0 plane: longitude -> -longitude, which maps column c to
+            # W - 1 - c (pixel centres are symmetric about the image centre); n_x flips.
+            rgb, depth, normal, refl = (torch.flip(t, [2]) for t in (rgb, depth, normal, refl))
+            normal = normal * torch.tensor([-1.0, 1.0, 1.0]).view(3, 1, 1)
+        exposure = math.exp(float(torch.empty(1).uniform_(-0.7, 0.7, generator=generator)))
+        rgb = linear_to_srgb(srgb_to_linear(rgb) * exposure)
+        rgbs.append(rgb), depths.append(depth), normals.append(normal), refls.append(refl)
+    rgb, depth, normal, refl = (torch.stack(t) for t in (rgbs, depths, normals, refls))
+    rgb, depth, normal, refl = downsample(rgb, depth, normal, refl, factor)
+    if float(torch.rand(1, generator=generator)) < noise_probability:
+        depth = noisy_depth(depth, generator)
+    return make_input(rgb, depth), refl, normal

@@ -1,0 +1,154 @@
+#!/usr/bin/python3
+"""Trains RN-Net on `rig synth` rooms (CPU, time-budgeted, curriculum from small to full size).
+
+  /usr/bin/python3 tools/rnnet/train.py --data /work/data/synth-train --out /work/data/train-v1 \
+      --minutes 70
+
+Writes OUT/checkpoint.pt ({"config", "state_dict", "step", ...}, what export.py --checkpoint
+reads) every --save-minutes and at the end, and OUT/log.jsonl (one line per logged step).
+The schedule is by wall time, so it fits a shared machine: the first --small-fraction of the
+budget trains on renders down-sampled by 2 (the curriculum's small stage), the rest at the
+render size; the learning rate follows a cosine from --lr to 5% of it over the budget.
+Losses (issue 4): reflectance ||sR - R*||^2 + ||s grad R - grad R*||_1 with the least-squares
+scale s per image; normals -N.N* + ||grad N - grad N*||_1.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dataset  # noqa: E402
+import rnnet_model  # noqa: E402
+
+# The shipped architecture: export.py's "shipped" widths, 7 input channels (sRGB, depth, the
+# normal from the depth) and the depth normal as the base that the nets correct.
+CONFIG = {
+    "full": {"widths": [8, 16, 32, 64, 128], "out": 8, "blocks": [1, 1, 1, 1]},
+    "quarter": {"widths": [32, 32, 64, 128, 256], "out": 16, "blocks": [2, 2, 2, 2]},
+    "input_channels": 7,
+    "input_scale": [1.0, 1.0, 1.0, 0.25, 1.0, 1.0, 1.0],
+    "input_shift": [0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0],
+    "normal_base": {"channels": [4, 5, 6], "gain": 1.0},
+    "colour": "srgb",
+    "reflectance": "srgb",
+}
+
+
+def gradients(t):
+    return t[:, :, :, 1:] - t[:, :, :, :-1], t[:, :, 1:, :] - t[:, :, :-1, :]
+
+
+def reflectance_loss(pred, target):
+    s = (pred * target).sum(dim=(1, 2, 3), keepdim=True) / torch.clamp((pred * pred).sum(dim=(1, 2, 3), keepdim=True), min=1e-6)
+    scaled = s * pred
+    gx, gy = gradients(scaled)
+    tx, ty = gradients(target)
+    return ((scaled - target) ** 2).mean() + (gx - tx).abs().mean() + (gy - ty).abs().mean()
+
+
+def normal_loss(pred, target):
+    gx, gy = gradients(pred)
+    tx, ty = gradients(target)
+    return -(pred * target).sum(dim=1).mean() + (gx - tx).abs().mean() + (gy - ty).abs().mean()
+
+
+def zero_normal_heads(model):
+    """Start from the depth normal exactly: the normal decoders' output convolutions are zero."""
+    with torch.no_grad():
+        for net in (model.full, model.quarter):
+            net.normal.head.weight.zero_()
+            net.normal.head.bias.zero_()
+
+
+def save(path, model, extra):
+    tmp = path + ".tmp"
+    torch.save({"config": model.config, "state_dict": model.state_dict(), **extra}, tmp)
+    os.replace(tmp, path)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", required=True, help="folder of rendered rooms (render_dataset.sh)")
+    p.add_argument("--out", required=True)
+    p.add_argument("--minutes", type=float, default=70.0, help="wall-time budget")
+    p.add_argument("--small-fraction", type=float, default=0.5)
+    p.add_argument("--batch-small", type=int, default=4)
+    p.add_argument("--batch-full", type=int, default=2)
+    p.add_argument("--lr", type=float, default=2e-3)
+    p.add_argument("--save-minutes", type=float, default=5.0)
+    p.add_argument("--min-rooms", type=int, default=8)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--threads", type=int, default=1,
+                   help="1 is far faster than 2 on a loaded 2-core machine (OpenMP barriers)")
+    p.add_argument("--resume", help="checkpoint to start from")
+    args = p.parse_args()
+    torch.set_num_threads(args.threads)
+    torch.manual_seed(args.seed)
+    os.makedirs(args.out, exist_ok=True)
+    generator = torch.Generator().manual_seed(args.seed)
+
+    model = rnnet_model.RNNet(CONFIG)
+    zero_normal_heads(model)
+    if args.resume:
+        model.load_state_dict(torch.load(args.resume, map_location="cpu")["state_dict"])
+    model.train()
+    optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
+    pool = dataset.RoomPool(args.data)
+    while pool.refresh() < args.min_rooms:
+        time.sleep(10)
+
+    log = open(os.path.join(args.out, "log.jsonl"), "a")
+    ckpt = os.path.join(args.out, "checkpoint.pt")
+    budget = args.minutes * 60.0
+    start = time.time()
+    last_save = last_refresh = start
+    step = 0
+    sums = {"refl": 0.0, "normal": 0.0, "n": 0}
+    while True:
+        elapsed = time.time() - start
+        if elapsed >= budget:
+            break
+        if time.time() - last_refresh > 60:
+            pool.refresh()
+            last_refresh = time.time()
+        progress = elapsed / budget
+        lr = args.lr * (0.05 + 0.95 * 0.5 * (1 + math.cos(math.pi * progress)))
+        for group in optimizer.param_groups:
+            group["lr"] = lr
+        small = progress < args.small_fraction
+        x, refl_t, normal_t = dataset.augmented_batch(pool, args.batch_small if small else args.batch_full,
+                                                      2 if small else 1, generator)
+        refl, normal = model(x)
+        lr_loss = reflectance_loss(refl, refl_t)
+        ln_loss = normal_loss(normal, normal_t)
+        loss = lr_loss + ln_loss
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        step += 1
+        sums["refl"] += float(lr_loss)
+        sums["normal"] += float(ln_loss)
+        sums["n"] += 1
+        if step % 20 == 0:
+            entry = {"step": step, "seconds": round(time.time() - start, 1), "lr": lr, "small": small,
+                     "rooms": len(pool.rooms), "refl_loss": sums["refl"] / sums["n"],
+                     "normal_loss": sums["normal"] / sums["n"]}
+            log.write(json.dumps(entry) + "\n")
+            log.flush()
+            print(json.dumps(entry), flush=True)
+            sums = {"refl": 0.0, "normal": 0.0, "n": 0}
+        if time.time() - last_save > args.save_minutes * 60:
+            save(ckpt, model, {"step": step, "seconds": time.time() - start, "rooms": len(pool.rooms)})
+            last_save = time.time()
+    save(ckpt, model, {"step": step, "seconds": time.time() - start, "rooms": len(pool.rooms)})
+    print(json.dumps({"done": True, "step": step, "seconds": round(time.time() - start, 1),
+                      "rooms": len(pool.rooms)}), flush=True)
+
+
+if __name__ == "__main__":
+    main()
