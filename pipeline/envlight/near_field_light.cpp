@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -34,41 +35,44 @@ void requireMapSize(cv::Size size) {
   }
 }
 
-// The z-buffer: per texel the squared distance and index of the nearest light so far. Kept per
-// thread and reused, so a map costs no allocation or page faults after the first.
+// The z-buffer, one 64-bit key per texel: squared distance (float bits) above the light index.
+// Non-negative floats order like their bit patterns, so the nearest light is the smallest key,
+// and distance and owner share one memory access. Empty is all ones (low half = kNoTexel).
+// Kept per thread and reused, so a map costs no allocation or page faults after the first.
 struct ZBuffer {
-  int width = 0;
-  std::vector<float> distanceSq;
-  std::vector<uint32_t> owner;
-  std::vector<uint32_t> shown;    // after filling: the light each texel shows
+  static constexpr uint64_t kEmpty = ~uint64_t{0};
+  std::vector<uint64_t> key;
   std::vector<uint8_t> splatted;  // texel holds a splat rather than a direct landing
   std::vector<float> splatOffsetSq;
 
-  void reset(int w, int h) {
-    width = w;
-    const size_t n = static_cast<size_t>(w) * h;
-    distanceSq.assign(n, std::numeric_limits<float>::infinity());
-    owner.assign(n, kNoTexel);
+  static uint64_t makeKey(float distanceSq, uint32_t light) {
+    uint32_t bits;
+    std::memcpy(&bits, &distanceSq, sizeof bits);
+    return (static_cast<uint64_t>(bits) << 32) | light;
   }
+  static float distanceOf(uint64_t k) {
+    const uint32_t bits = static_cast<uint32_t>(k >> 32);
+    float d;
+    std::memcpy(&d, &bits, sizeof d);
+    return d;
+  }
+
+  void reset(int w, int h) { key.assign(static_cast<size_t>(w) * h, kEmpty); }
   void offer(int32_t t, float d, uint32_t light) {
-    if (d < distanceSq[t]) {
-      distanceSq[t] = d;
-      owner[t] = light;
-    }
+    const uint64_t k = makeKey(d, light);
+    if (k < key[t]) key[t] = k;
   }
   // offsetSq: squared distance in texels from the splat's centre to this texel.
   void offerSplat(int32_t t, float d, float offsetSq, uint32_t light) {
     // "Clearly nearer" = at most 90 % of the distance: a different, foreground surface.
     constexpr float kForegroundRatioSq = 0.81f;
-    bool wins = owner[t] == kNoTexel || d < kForegroundRatioSq * distanceSq[t];
+    const float held = distanceOf(key[t]);
+    bool wins = key[t] == kEmpty || d < kForegroundRatioSq * held;
     // Splats of one surface (similar distance) share texels by closeness of their centres,
     // which keeps their union a Voronoi-like partition instead of favouring the nearer side.
-    if (!wins && splatted[t] && kForegroundRatioSq * d < distanceSq[t]) {
-      wins = offsetSq < splatOffsetSq[t];
-    }
+    if (!wins && splatted[t] && kForegroundRatioSq * d < held) wins = offsetSq < splatOffsetSq[t];
     if (wins) {
-      distanceSq[t] = d;
-      owner[t] = light;
+      key[t] = makeKey(d, light);
       splatted[t] = 1;
       splatOffsetSq[t] = offsetSq;
     }
@@ -159,7 +163,7 @@ void NearFieldLight::requireProbePoint(const Eigen::Vector3d& at,
   }
 }
 
-const std::vector<uint32_t>& NearFieldLight::shownLights(const Eigen::Vector3d& at, cv::Size size,
+const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& at, cv::Size size,
                                                          const MapOptions& options) const {
   requireMapSize(size);
   requireProbePoint(at, 0.0);
@@ -215,6 +219,7 @@ const std::vector<uint32_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
     const size_t n = std::min(kBlock, count - start);
     land(start, n);
     for (size_t k = 0; k < n; ++k) {
+      if (landDistanceSq[k] == inf) continue;
       zbuffer.offer(landTexel[k], landDistanceSq[k], static_cast<uint32_t>(start + k));
     }
   }
@@ -224,13 +229,14 @@ const std::vector<uint32_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
   // of its own magnified sampling). Letting overlapping footprints fight by distance alone
   // would shift every slanted wall towards its nearer side.
   if (options.splat) {
-    zbuffer.splatted.assign(zbuffer.owner.size(), 0);
-    zbuffer.splatOffsetSq.resize(zbuffer.owner.size());
+    zbuffer.splatted.assign(zbuffer.key.size(), 0);
+    zbuffer.splatOffsetSq.resize(zbuffer.key.size());
     for (size_t start = 0; start < count; start += kBlock) {
       const size_t n = std::min(kBlock, count - start);
       land(start, n);
       for (size_t k = 0; k < n; ++k) {
         const float distanceSq = landDistanceSq[k];
+        if (distanceSq == inf) continue;
         // Footprint of the light's source pixel seen from the map point, in texels; surface
         // orientation is unknown, so the pixel is taken as facing the camera.
         const float rows = extentV_[start + k] / (std::sqrt(distanceSq) * texelRowAngle);
@@ -259,17 +265,18 @@ const std::vector<uint32_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
 
   // Every texel has a nearest filled one unless no light lies away from the map point (a scene
   // collapsed onto it); those texels stay kNoTexel and show no light (black).
-  fillFromNearest(zbuffer.owner, w, h);
-  return zbuffer.owner;
+  fillFromNearest(zbuffer.key, w, h);
+  return zbuffer.key;
 }
 
 cv::Mat NearFieldLight::nearestLightIndex(const Eigen::Vector3d& at, cv::Size size,
                                           const MapOptions& options) const {
-  const std::vector<uint32_t>& shown = shownLights(at, size, options);
+  const std::vector<uint64_t>& shown = shownLights(at, size, options);
   cv::Mat index(size, CV_32S);
   auto* out = index.ptr<int32_t>();
   for (size_t t = 0; t < shown.size(); ++t) {
-    out[t] = shown[t] == kNoTexel ? -1 : static_cast<int32_t>(shown[t]);
+    const uint32_t light = static_cast<uint32_t>(shown[t]);
+    out[t] = light == kNoTexel ? -1 : static_cast<int32_t>(light);
   }
   return index;
 }
@@ -283,11 +290,11 @@ cv::Mat NearFieldLight::illuminationMap(const Eigen::Vector3d& at, cv::Size size
 
 void NearFieldLight::illuminationMap(const Eigen::Vector3d& at, cv::Size size, cv::Mat& map,
                                      const MapOptions& options) const {
-  const std::vector<uint32_t>& shown = shownLights(at, size, options);
+  const std::vector<uint64_t>& shown = shownLights(at, size, options);
   map.create(size, CV_32FC3);
   auto* out = map.ptr<cv::Vec3f>();
   for (size_t t = 0; t < shown.size(); ++t) {
-    const uint32_t i = shown[t];
+    const uint32_t i = static_cast<uint32_t>(shown[t]);
     out[t] = i == kNoTexel ? cv::Vec3f(0.f, 0.f, 0.f) : colors_[i];
   }
 }

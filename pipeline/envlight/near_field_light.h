@@ -2,6 +2,7 @@
 // illumination map it casts at any 3D point (reprojection, nearest-light z-buffer, nearest fill).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -59,9 +60,9 @@ class NearFieldLight {
   const cv::Mat& depth() const { return depth_; }
 
  private:
-  // Leaves, per texel of `size`, the index of the light shown (after filling) in a per-thread
-  // buffer and returns it.
-  const std::vector<uint32_t>& shownLights(const Eigen::Vector3d& at, cv::Size size,
+  // Leaves, per texel of `size`, the z-buffer key of the light shown (after filling; light
+  // index in the low 32 bits) in a per-thread buffer and returns it.
+  const std::vector<uint64_t>& shownLights(const Eigen::Vector3d& at, cv::Size size,
                                            const MapOptions& options) const;
 
   Equirect capture_;

@@ -26,6 +26,7 @@ struct Scratch {
   std::vector<uint16_t> emptyColumns;
   std::vector<uint32_t> rowStart;
   std::vector<float> score;
+  std::vector<uint32_t> allEmpty;  // row-major indices of every empty texel
 
   void prepare(int w, int h) {
     if (w == width && h == height) return;
@@ -49,12 +50,17 @@ struct Scratch {
   }
 };
 
+// T: the map's value type; a value of all ones marks an empty texel.
+template <class T>
 class SeedPropagation {
+  static constexpr T kEmptyValue = static_cast<T>(~T{0});
+
  public:
-  SeedPropagation(const std::vector<uint32_t>& seed, int width, int height, Scratch& scratch)
-      : w_(width), h_(height), s_(scratch), nearest_(scratch.nearest) {
-    nearest_.resize(seed.size());
+  SeedPropagation(const std::vector<T>& seed, int width, int height, Scratch& scratch)
+      : w_(width), h_(height), seed_(seed), s_(scratch), nearest_(scratch.nearest) {
+    nearest_.resize(seed.size());  // only empty texels' entries are ever written or read
     s_.emptyColumns.clear();
+    s_.allEmpty.clear();
     s_.rowStart.resize(h_ + 1);
     // An empty texel beside a filled one takes it straight away: a horizontal neighbour is
     // never farther than a vertical one (cos(latitude) <= 1), and nothing else lies within a
@@ -62,20 +68,21 @@ class SeedPropagation {
     // texels left over (in wider holes) go through the propagation passes.
     for (int v = 0; v < h_; ++v) {
       s_.rowStart[v] = static_cast<uint32_t>(s_.emptyColumns.size());
-      const uint32_t* row = seed.data() + static_cast<size_t>(v) * w_;
-      const uint32_t* above = v > 0 ? row - w_ : nullptr;
-      const uint32_t* below = v < h_ - 1 ? row + w_ : nullptr;
-      uint32_t* out = nearest_.data() + static_cast<size_t>(v) * w_;
+      const size_t rowStart = static_cast<size_t>(v) * w_;
+      const T* row = seed.data() + rowStart;
+      const T* above = v > 0 ? row - w_ : nullptr;
+      const T* below = v < h_ - 1 ? row + w_ : nullptr;
+      uint32_t* out = nearest_.data() + rowStart;
       for (int u = 0; u < w_; ++u) {
-        if (row[u] != kNoTexel) {
-          out[u] = pack(u, v);
-        } else if (row[left(u)] != kNoTexel) {
+        if (row[u] != kEmptyValue) continue;
+        s_.allEmpty.push_back(static_cast<uint32_t>(rowStart + u));
+        if (row[left(u)] != kEmptyValue) {
           out[u] = pack(left(u), v);
-        } else if (row[right(u)] != kNoTexel) {
+        } else if (row[right(u)] != kEmptyValue) {
           out[u] = pack(right(u), v);
-        } else if (above && above[u] != kNoTexel) {
+        } else if (above && above[u] != kEmptyValue) {
           out[u] = pack(u, v - 1);
-        } else if (below && below[u] != kNoTexel) {
+        } else if (below && below[u] != kEmptyValue) {
           out[u] = pack(u, v + 1);
         } else {
           out[u] = kNoTexel;
@@ -106,7 +113,12 @@ class SeedPropagation {
 
   // Row-major index of the seed nearest to texel t (packed positions turned into indices).
   uint32_t nearestIndex(size_t t) const {
-    const uint32_t c = nearest_[t];
+    if (seed_[t] != kEmptyValue) return static_cast<uint32_t>(t);
+    return unpack(nearest_[t]);
+  }
+  const std::vector<uint32_t>& emptyTexels() const { return s_.allEmpty; }
+  uint32_t nearestOfEmpty(uint32_t t) const { return unpack(nearest_[t]); }
+  uint32_t unpack(uint32_t c) const {
     return c == kNoTexel ? kNoTexel : (c >> 16) * w_ + (c & 0xFFFFu);
   }
 
@@ -134,7 +146,11 @@ class SeedPropagation {
     return nearer;
   }
 
-  uint32_t at(int u, int v) const { return nearest_[static_cast<size_t>(v) * w_ + u]; }
+  // The seed a texel currently passes on: itself if filled.
+  uint32_t at(int u, int v) const {
+    const size_t t = static_cast<size_t>(v) * w_ + u;
+    return seed_[t] != kEmptyValue ? pack(u, v) : nearest_[t];
+  }
   int left(int u) const { return u == 0 ? w_ - 1 : u - 1; }
   int right(int u) const { return u == w_ - 1 ? 0 : u + 1; }
 
@@ -167,6 +183,7 @@ class SeedPropagation {
   }
 
   int w_, h_;
+  const std::vector<T>& seed_;
   Scratch& s_;
   std::vector<uint32_t>& nearest_;
 };
@@ -189,23 +206,35 @@ Scratch& threadScratch(int width, int height) {
 
 std::vector<uint32_t> nearestFilledTexel(const std::vector<uint32_t>& seed, int width, int height) {
   requireFillSize(seed.size(), width, height);
-  SeedPropagation propagation(seed, width, height, threadScratch(width, height));
+  SeedPropagation<uint32_t> propagation(seed, width, height, threadScratch(width, height));
   propagation.run();
   std::vector<uint32_t> nearest(seed.size());
   for (size_t t = 0; t < nearest.size(); ++t) nearest[t] = propagation.nearestIndex(t);
   return nearest;
 }
 
-void fillFromNearest(std::vector<uint32_t>& values, int width, int height) {
+namespace {
+
+template <class T>
+void fillInPlace(std::vector<T>& values, int width, int height) {
   requireFillSize(values.size(), width, height);
-  SeedPropagation propagation(values, width, height, threadScratch(width, height));
+  SeedPropagation<T> propagation(values, width, height, threadScratch(width, height));
   propagation.run();
-  // Seeds keep their values, so reading them while writing the empty texels is safe.
-  for (size_t t = 0; t < values.size(); ++t) {
-    if (values[t] != kNoTexel) continue;
-    const uint32_t source = propagation.nearestIndex(t);
+  // Seeds keep their values, so reading them while writing the empty texels is safe; the
+  // empty texels' nearest seeds are read from the propagation, not from `values`.
+  for (const uint32_t t : propagation.emptyTexels()) {
+    const uint32_t source = propagation.nearestOfEmpty(t);
     if (source != kNoTexel) values[t] = values[source];
   }
+}
+
+}  // namespace
+
+void fillFromNearest(std::vector<uint32_t>& values, int width, int height) {
+  fillInPlace(values, width, height);
+}
+void fillFromNearest(std::vector<uint64_t>& values, int width, int height) {
+  fillInPlace(values, width, height);
 }
 
 }  // namespace rig::envlight

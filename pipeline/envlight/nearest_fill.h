@@ -18,10 +18,11 @@ constexpr uint32_t kNoTexel = 0xFFFFFFFFu;
 // and a few table look-ups per texel. It can pick a seed slightly farther than the true nearest
 // in rare configurations; it never leaves a texel empty when any texel is filled.
 std::vector<uint32_t> nearestFilledTexel(const std::vector<uint32_t>& seed, int width, int height);
-// In place: every kNoTexel entry of `values` (a width x height map) takes the value of the
-// nearest entry that is not kNoTexel, as found by nearestFilledTexel(). Work and the per-thread
-// scratch grow with the number of empty entries only, so a mostly full map is cheap, and
-// repeated maps of one size allocate nothing.
+// In place: every empty entry of `values` (a width x height map; empty = all bits set, i.e.
+// kNoTexel for 32 bits) takes the value of the nearest non-empty entry, as found by
+// nearestFilledTexel(). Work and the per-thread scratch grow with the number of empty entries
+// only, so a mostly full map is cheap, and repeated maps of one size allocate nothing.
 void fillFromNearest(std::vector<uint32_t>& values, int width, int height);
+void fillFromNearest(std::vector<uint64_t>& values, int width, int height);
 
 }  // namespace rig::envlight
