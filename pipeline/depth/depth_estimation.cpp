@@ -74,6 +74,31 @@ void removeSpeckles(cv::Mat& disparity, int maxArea) {
   disparity.setTo(-1.f, fixedPoint < 0);
 }
 
+// Census SGM, sub-pixel refinement and speckle removal; disparity in rows (-1 = rejected) and
+// the cost margin, both in the equirect layout.
+void matchWithSgm(const cv::Mat& top, const cv::Mat& bottom, int disparities,
+                  const DepthOptions& options, cv::Mat& disparity, cv::Mat& margin) {
+  const double scale = top.rows / 512.0;
+  const cv::Mat topGrey = toGrey(top);
+  const cv::Mat topSmooth = blurWrapped(topGrey, options.blurSigma * scale);
+  const cv::Mat bottomSmooth = blurWrapped(toGrey(bottom), options.blurSigma * scale);
+  SgmParams params = options.sgm;
+  params.disparities = disparities;
+  const SgmResult match = semiGlobalMatch(topSmooth.t(), bottomSmooth.t(), topGrey.t(), params);
+  cv::Mat refined = match.disparity;
+  if (options.refineIterations > 0) {
+    cv::Mat topFloat, bottomFloat;
+    cv::Mat(topSmooth.t()).convertTo(topFloat, CV_32F);
+    cv::Mat(bottomSmooth.t()).convertTo(bottomFloat, CV_32F);
+    refineSubpixel(topFloat, bottomFloat, refined,
+                   std::max(1, static_cast<int>(std::lround(options.refineRadius * scale))),
+                   options.refineIterations);
+  }
+  disparity = refined.t();
+  margin = match.margin.t();
+  removeSpeckles(disparity, std::max(4, static_cast<int>(200 * scale * scale)));
+}
+
 }  // namespace
 
 int disparityRange(int height, double baseline, double minDepth) {
@@ -94,24 +119,7 @@ DepthResult estimateDepth(const cv::Mat& top, const cv::Mat& bottom, double base
   if (options.matcher == Matcher::Sgbm) {
     disparity = sgbmDisparity(top.t(), bottom.t(), result.disparities).t();
   } else {
-    const cv::Mat topGrey = toGrey(top);
-    const cv::Mat topSmooth = blurWrapped(topGrey, options.blurSigma * scale);
-    const cv::Mat bottomSmooth = blurWrapped(toGrey(bottom), options.blurSigma * scale);
-    SgmParams params = options.sgm;
-    params.disparities = result.disparities;
-    const SgmResult match = semiGlobalMatch(topSmooth.t(), bottomSmooth.t(), topGrey.t(), params);
-    cv::Mat refined = match.disparity;
-    if (options.refineIterations > 0) {
-      cv::Mat topFloat, bottomFloat;
-      cv::Mat(topSmooth.t()).convertTo(topFloat, CV_32F);
-      cv::Mat(bottomSmooth.t()).convertTo(bottomFloat, CV_32F);
-      refineSubpixel(topFloat, bottomFloat, refined,
-                     std::max(1, static_cast<int>(std::lround(options.refineRadius * scale))),
-                     options.refineIterations);
-    }
-    disparity = refined.t();
-    margin = match.margin.t();
-    removeSpeckles(disparity, std::max(4, static_cast<int>(200 * scale * scale)));
+    matchWithSgm(top, bottom, result.disparities, options, disparity, margin);
   }
 
   // Depth by Eq. 2 from the checked disparities; the rest is 0 for now.
