@@ -4,6 +4,7 @@
 add_library(rig_rnnet
   conv.cpp
   crc32.cpp
+  depth_normals.cpp
   graph.cpp
   int8_kernel.cpp
   kernel_scalar.cpp

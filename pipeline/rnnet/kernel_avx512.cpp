@@ -107,19 +107,33 @@ inline void sharedTile(const PatchSource& src, int pixel0, int valid, const Pack
   for (int r = 0; r < Rows; ++r) sum[r] = _mm512_setzero_si512();
   const uint8_t* pixel = src.base + static_cast<size_t>(pixel0) * src.pixelStride;
   const __mmask16 laneGroup = static_cast<__mmask16>((1u << lanes) - 1);
+  // When the pixels of one vector lie within 64 bytes (narrow inputs), one masked load and
+  // one permute place each pixel's four bytes in its lanes; otherwise one broadcast each.
+  const bool gather = src.pixelStride % 4 == 0 && (perVector - 1) * src.pixelStride + 4 <= 64 &&
+                      valid == Rows * perVector;
+  const int stepDwords = static_cast<int>(src.pixelStride / 4);
+  const __mmask16 loadMask = static_cast<__mmask16>((1u << ((perVector - 1) * stepDwords + 1)) - 1);
+  alignas(64) int32_t index[kLanes];
+  for (int l = 0; l < kLanes; ++l) index[l] = (l / lanes) * stepDwords;
+  const __m512i lanesToDwords = _mm512_load_si512(index);
   int g = 0;
   for (int kr = 0; kr < src.kRows; ++kr) {
     const uint8_t* run = pixel + kr * src.rowStride;
     for (int j = 0; j < groupsPerRun; ++j, ++g) {
       const __m512i wv = _mm512_loadu_si512(w.bytes.data() + static_cast<size_t>(g) * 64);
       for (int r = 0; r < Rows; ++r) {
-        int32_t quad;
-        std::memcpy(&quad, run + static_cast<size_t>(r * perVector) * src.pixelStride + 4 * j, 4);
-        __m512i av = _mm512_set1_epi32(quad);
-        for (int q = 1; q < perVector && r * perVector + q < valid; ++q) {
-          std::memcpy(&quad, run + static_cast<size_t>(r * perVector + q) * src.pixelStride + 4 * j,
-                      4);
-          av = _mm512_mask_set1_epi32(av, static_cast<__mmask16>(laneGroup << (q * lanes)), quad);
+        const uint8_t* at = run + static_cast<size_t>(r * perVector) * src.pixelStride + 4 * j;
+        __m512i av;
+        if (gather) {
+          av = _mm512_permutexvar_epi32(lanesToDwords, _mm512_maskz_loadu_epi32(loadMask, at));
+        } else {
+          int32_t quad;
+          std::memcpy(&quad, at, 4);
+          av = _mm512_set1_epi32(quad);
+          for (int q = 1; q < perVector && r * perVector + q < valid; ++q) {
+            std::memcpy(&quad, at + static_cast<size_t>(q) * src.pixelStride, 4);
+            av = _mm512_mask_set1_epi32(av, static_cast<__mmask16>(laneGroup << (q * lanes)), quad);
+          }
         }
         sum[r] = _mm512_dpbusd_epi32(sum[r], av, wv);
       }

@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 #include <string>
+#include <sys/resource.h>
 
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/quantize.h"
@@ -96,6 +97,20 @@ std::unique_ptr<Arch> prepare(const std::string& name, const Tensor& input) {
   return arch;
 }
 
+// CPU seconds used by the whole process (all threads) so far.
+double processCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+// The machine is shared, so besides wall time report CPU time of all threads per inference
+// (less sensitive to other load; note that a runtime which spins while waiting is charged).
+void setCpuCounter(benchmark::State& state, double cpuSeconds) {
+  state.counters["cpu_ms_all_threads"] = 1e3 * cpuSeconds / static_cast<double>(state.iterations());
+}
+
 void setCounters(benchmark::State& state, const Arch& arch) {
   state.counters["GMAC"] = arch.macs / 1e9;
   state.counters["GOPS"] = benchmark::Counter(2.0 * arch.macs / 1e9, benchmark::Counter::kIsIterationInvariantRate);
@@ -113,7 +128,9 @@ void runOurs(benchmark::State& state, const Arch* arch, const Tensor* input, boo
   options.kernel = kernel;
   const Model& model = int8 ? *arch->int8Model : *arch->floatModel;
   model.runTensor(*input, options);  // warm-up: packs weights once
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) benchmark::DoNotOptimize(model.runTensor(*input, options));
+  setCpuCounter(state, processCpuSeconds() - cpu0);
   setCounters(state, *arch);
 }
 
@@ -135,11 +152,13 @@ void runOpenCv(benchmark::State& state, Arch* arch, const Tensor* input, bool ze
   net.setInput(blob);
   std::vector<cv::Mat> outs;
   net.forward(outs, std::vector<cv::String>{"reflectance", "normal"});  // warm-up
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     net.setInput(blob);
     net.forward(outs, std::vector<cv::String>{"reflectance", "normal"});
     benchmark::DoNotOptimize(outs.data());
   }
+  setCpuCounter(state, processCpuSeconds() - cpu0);
   setCounters(state, *arch);
 }
 
