@@ -183,6 +183,13 @@ class Aggregator {
   std::array<Cost, 256> largePenalty_{};
 };
 
+// Smallest of s[begin, end), kUnreachable when the range is empty.
+inline Cost minimumOf(const Cost* s, int begin, int end) {
+  Cost lowest = kUnreachable;
+  for (int d = begin; d < end; ++d) lowest = std::min(lowest, s[d]);
+  return lowest;
+}
+
 // Winner-takes-all with sub-pixel parabola and a uniqueness margin, in the top view.
 void selectTop(const Buffer<Cost>& sum, const Volume& vol, const SgmParams& params,
                SgmResult& result) {
@@ -194,18 +201,14 @@ void selectTop(const Buffer<Cost>& sum, const Volume& vol, const SgmParams& para
       for (int x = 0; x < vol.cols; ++x) {
         const Cost* s = sum.data() + vol.index(y, x);
         const int reachable = std::min(vol.disparities, x + 1);
+        // Min reductions first (they vectorise), then the index of the first minimum.
+        const Cost bestCost = minimumOf(s, 0, reachable);
         int best = 0;
-        for (int d = 1; d < reachable; ++d) {
-          if (s[d] < s[best]) best = d;
-        }
-        int second = kUnreachable;
-        for (int d = 0; d < reachable; ++d) {
-          if (std::abs(d - best) > 1) second = std::min<int>(second, s[d]);
-        }
-        const int bestCost = s[best];
+        while (s[best] != bestCost) ++best;
+        const int second = std::min(minimumOf(s, 0, best - 1), minimumOf(s, best + 2, reachable));
         margin[x] = second >= kUnreachable
                         ? 0.f
-                        : static_cast<float>(second - bestCost) / std::max(bestCost, 1);
+                        : static_cast<float>(second - bestCost) / std::max<int>(bestCost, 1);
         float refined = static_cast<float>(best);
         if (best > 0 && best < reachable - 1) {
           const int left = s[best - 1], right = s[best + 1];
