@@ -59,6 +59,20 @@ TEST(SynthDeterminism, SameSeedGivesIdenticalFilesAndAnotherSeedAnotherRoom) {
   for (const auto& dir : {a, b, c}) fs::remove_all(dir);
 }
 
+TEST(SynthDeterminism, ThreadCountDoesNotChangeTheResult) {
+  SynthOptions options;
+  options.seed = 21;
+  options.height = 32;
+  options.width = 64;
+  options.threads = 1;
+  const SynthResult one = synthesize(options);
+  options.threads = 3;
+  const SynthResult three = synthesize(options);
+  EXPECT_EQ(cv::norm(one.top.radiance, three.top.radiance, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(one.bottom.radiance, three.bottom.radiance, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(one.top.depth, three.top.depth, cv::NORM_INF), 0.0);
+}
+
 TEST(SynthConsistency, ImageIsReflectanceTimesShading) {
   const SynthResult& r = testing::sharedScene();
   const Equirect grid = Equirect::of(r.top.radiance);

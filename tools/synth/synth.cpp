@@ -109,7 +109,7 @@ DualFisheye lensesFor(const FisheyeSpec& spec, int lensSize, std::mt19937& rng) 
 
 LightMapSettings defaultLightMapSettings(int height, int threads) {
   LightMapSettings s;
-  const double coarse = std::clamp(512.0 / height, 1.0, 4.0);
+  const double coarse = std::clamp(512.0 / height, 1.0, 8.0);
   s.roomTexel = 0.04 * coarse;
   s.objectTexel = 0.025 * coarse;
   s.indirectCoarsening = coarse > 2.0 ? 2 : 4;
