@@ -79,6 +79,14 @@ struct ZBuffer {
   }
 };
 
+// A light whose footprint seen from the map point spans more than one texel.
+struct Splat {
+  uint32_t light;
+  float column, row;  // continuous texel coordinates of its centre
+  float distanceSq;
+  float rows, columns;  // footprint in texels
+};
+
 int wrapColumn(int column, int width) {
   column %= width;
   return column < 0 ? column + width : column;
@@ -214,6 +222,13 @@ const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
       landHorizontal[k] = horizontal;
     }
   };
+  // With splats on, the lights whose footprint exceeds a texel are noted during the direct
+  // pass (footprints computed in a second vectorisable loop) and splatted afterwards.
+  alignas(64) float footRows[kBlock], footColumns[kBlock];
+  const float inverseRowAngle = 1.f / texelRowAngle;
+  const float inverseColumnAngle = 1.f / texelColumnAngle;
+  thread_local std::vector<Splat> splats;
+  splats.clear();
   const size_t count = x_.size();
   for (size_t start = 0; start < count; start += kBlock) {
     const size_t n = std::min(kBlock, count - start);
@@ -221,6 +236,22 @@ const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
     for (size_t k = 0; k < n; ++k) {
       if (landDistanceSq[k] == inf) continue;
       zbuffer.offer(landTexel[k], landDistanceSq[k], static_cast<uint32_t>(start + k));
+    }
+    if (!options.splat) continue;
+    // Footprint of the light's source pixel seen from the map point, in texels; surface
+    // orientation is unknown, so the pixel is taken as facing the camera.
+    const float* extentV = extentV_.data() + start;
+    const float* extentH = extentH_.data() + start;
+    for (size_t k = 0; k < n; ++k) {
+      footRows[k] = extentV[k] * inverseRowAngle / std::sqrt(landDistanceSq[k]);
+      const float horizontal = landHorizontal[k] > 1e-6f ? landHorizontal[k] : 1e-6f;
+      footColumns[k] = extentH[k] * inverseColumnAngle / horizontal;
+    }
+    for (size_t k = 0; k < n; ++k) {
+      if ((footRows[k] > 1.f || footColumns[k] > 1.f) && landDistanceSq[k] != inf) {
+        splats.push_back({static_cast<uint32_t>(start + k), landColumn[k], landRow[k],
+                          landDistanceSq[k], footRows[k], footColumns[k]});
+      }
     }
   }
 
@@ -231,33 +262,20 @@ const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
   if (options.splat) {
     zbuffer.splatted.assign(zbuffer.key.size(), 0);
     zbuffer.splatOffsetSq.resize(zbuffer.key.size());
-    for (size_t start = 0; start < count; start += kBlock) {
-      const size_t n = std::min(kBlock, count - start);
-      land(start, n);
-      for (size_t k = 0; k < n; ++k) {
-        const float distanceSq = landDistanceSq[k];
-        if (distanceSq == inf) continue;
-        // Footprint of the light's source pixel seen from the map point, in texels; surface
-        // orientation is unknown, so the pixel is taken as facing the camera.
-        const float rows = extentV_[start + k] / (std::sqrt(distanceSq) * texelRowAngle);
-        const float columns =
-            extentH_[start + k] / (std::max(landHorizontal[k], 1e-6f) * texelColumnAngle);
-        if (!(rows > 1.f || columns > 1.f)) continue;
-        const uint32_t light = static_cast<uint32_t>(start + k);
-        const int rowSpan = std::min(maxSplat, std::max(1, static_cast<int>(std::ceil(rows))));
-        const int columnSpan =
-            std::min(maxSplat, std::max(1, static_cast<int>(std::ceil(columns))));
-        const int row0 = static_cast<int>(std::floor(landRow[k] - 0.5f * (rowSpan - 1)));
-        const int column0 = static_cast<int>(std::floor(landColumn[k] - 0.5f * (columnSpan - 1)));
-        for (int dr = 0; dr < rowSpan; ++dr) {
-          const int rr = row0 + dr;
-          if (rr < 0 || rr >= h) continue;
-          const float offsetRow = rr + 0.5f - landRow[k];
-          for (int dc = 0; dc < columnSpan; ++dc) {
-            const float offsetColumn = column0 + dc + 0.5f - landColumn[k];
-            zbuffer.offerSplat(rr * w + wrapColumn(column0 + dc, w), distanceSq,
-                               offsetRow * offsetRow + offsetColumn * offsetColumn, light);
-          }
+    for (const Splat& sp : splats) {
+      const int rowSpan = std::min(maxSplat, std::max(1, static_cast<int>(std::ceil(sp.rows))));
+      const int columnSpan =
+          std::min(maxSplat, std::max(1, static_cast<int>(std::ceil(sp.columns))));
+      const int row0 = static_cast<int>(std::floor(sp.row - 0.5f * (rowSpan - 1)));
+      const int column0 = static_cast<int>(std::floor(sp.column - 0.5f * (columnSpan - 1)));
+      for (int dr = 0; dr < rowSpan; ++dr) {
+        const int rr = row0 + dr;
+        if (rr < 0 || rr >= h) continue;
+        const float offsetRow = rr + 0.5f - sp.row;
+        for (int dc = 0; dc < columnSpan; ++dc) {
+          const float offsetColumn = column0 + dc + 0.5f - sp.column;
+          zbuffer.offerSplat(rr * w + wrapColumn(column0 + dc, w), sp.distanceSq,
+                             offsetRow * offsetRow + offsetColumn * offsetColumn, sp.light);
         }
       }
     }
