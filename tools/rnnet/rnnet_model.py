@@ -154,6 +154,9 @@ class RNNet(nn.Module):
         # estimate from the depth, tools/rnnet/geometry.py) are added to the normal before it
         # is normalised, so the nets learn a correction of the geometric normal.
         self.normal_base = config.get("normal_base")
+        # Optional {"channels": [c0, c1, c2], "gain": g, "offset": o}: g * those input channels
+        # + o are added to the reflectance before the sigmoid (a start from the colour image).
+        self.reflectance_base = config.get("reflectance_base")
 
     def raw(self, x):
         """Pre-activation (reflectance, normal), both (n, 3, h, w)."""
@@ -165,7 +168,11 @@ class RNNet(nn.Module):
         n = up4(nq) + n1
         if self.normal_base:
             n = n + self.normal_base["gain"] * raw_input[:, self.normal_base["channels"]]
-        return up4(rq) + r1, n
+        r = up4(rq) + r1
+        if self.reflectance_base:
+            b = self.reflectance_base
+            r = r + b["gain"] * raw_input[:, b["channels"]] + b["offset"]
+        return r, n
 
     def forward(self, x):
         r, n = self.raw(x)
@@ -251,13 +258,18 @@ class GraphEmitter:
         r = self.node("add", [self.node("upsample", [rq], factor=4), r1], relu=False)
         n = self.node("add", [self.node("upsample", [nq], factor=4), n1], relu=False)
         cin = model.input_scale.shape[1]
-        if model.normal_base:
+
+        def base(spec):
             # A fixed 1x1 float convolution outside both nets selects the base channels.
             select = torch.zeros(3, 1, 1, cin)
-            for o, c in enumerate(model.normal_base["channels"]):
-                select[o, 0, 0, c] = model.normal_base["gain"]
-            base = self.conv(0, select, torch.zeros(3), 1, False)
-            n = self.node("add", [n, base], relu=False)
+            for o, c in enumerate(spec["channels"]):
+                select[o, 0, 0, c] = spec["gain"]
+            return self.conv(0, select, torch.full((3,), float(spec.get("offset", 0.0))), 1, False)
+
+        if model.normal_base:
+            n = self.node("add", [n, base(model.normal_base)], relu=False)
+        if model.reflectance_base:
+            r = self.node("add", [r, base(model.reflectance_base)], relu=False)
         r = self.node("sigmoid", [r])
         n = self.node("normalize_facing", [n], eps=NORMAL_EPS)
         return {"values": self.next_value, "input": 0, "input_channels": cin,

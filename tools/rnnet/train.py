@@ -34,6 +34,7 @@ CONFIG = {
     "input_scale": [1.0, 1.0, 1.0, 0.25, 1.0, 1.0, 1.0],
     "input_shift": [0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0],
     "normal_base": {"channels": [4, 5, 6], "gain": 1.0},
+    "reflectance_base": {"channels": [0, 1, 2], "gain": 4.0, "offset": -2.0},
     "colour": "srgb",
     "reflectance": "srgb",
 }
@@ -57,12 +58,14 @@ def normal_loss(pred, target):
     return -(pred * target).sum(dim=1).mean() + (gx - tx).abs().mean() + (gy - ty).abs().mean()
 
 
-def zero_normal_heads(model):
-    """Start from the depth normal exactly: the normal decoders' output convolutions are zero."""
+def zero_heads(model):
+    """Start from the bases exactly (normal from the depth, reflectance from the colour): the
+    decoders' output convolutions start at zero (their gradients are not zero, so they learn)."""
     with torch.no_grad():
         for net in (model.full, model.quarter):
-            net.normal.head.weight.zero_()
-            net.normal.head.bias.zero_()
+            for decoder in (net.normal, net.reflectance):
+                decoder.head.weight.zero_()
+                decoder.head.bias.zero_()
 
 
 def save(path, model, extra):
@@ -93,7 +96,7 @@ def main():
     generator = torch.Generator().manual_seed(args.seed)
 
     model = rnnet_model.RNNet(CONFIG)
-    zero_normal_heads(model)
+    zero_heads(model)
     if args.resume:
         model.load_state_dict(torch.load(args.resume, map_location="cpu")["state_dict"])
     model.train()
