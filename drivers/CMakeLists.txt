@@ -3,6 +3,7 @@
 
 # The interfaces and what every driver shares (frames, clock, log).
 add_library(rig_drivers STATIC
+  camera_selector.cpp
   clock.cpp
   frame.cpp
   frame_pairing.cpp

@@ -294,3 +294,55 @@ TEST(RealV4l2Camera, StreamsFromTheFirstCaptureNodeWhenAttached) {
 
 }  // namespace
 }  // namespace rig::drivers
+
+#include "drivers/camera_selector.h"
+
+namespace rig::drivers {
+namespace {
+
+TEST(CameraSelector, ParsesEveryFormAndRejectsOthers) {
+  CameraSelector s;
+  std::string error;
+  ASSERT_TRUE(parseCameraSelector("/dev/video2", s, error));
+  EXPECT_EQ(s.driver, "v4l2");
+  EXPECT_EQ(s.node, "/dev/video2");
+  ASSERT_TRUE(parseCameraSelector("v4l2:bus=usb-0000:01:00.0-1.2", s, error));
+  EXPECT_EQ(s.busPath, "usb-0000:01:00.0-1.2") << "colons inside the value are kept";
+  ASSERT_TRUE(parseCameraSelector("gear360:port=1-1.2", s, error));
+  EXPECT_EQ(s.driver, "gear360");
+  EXPECT_EQ(s.busPath, "1-1.2");
+  ASSERT_TRUE(parseCameraSelector("gear360", s, error));
+  EXPECT_FALSE(parseCameraSelector("v4l2", s, error));
+  EXPECT_FALSE(parseCameraSelector("v4l2:colour=red", s, error));
+  EXPECT_NE(error.find("colour"), std::string::npos);
+  EXPECT_FALSE(parseCameraSelector("webcam", s, error));
+  EXPECT_FALSE(parseCameraSelector("v4l2:serial=", s, error));
+}
+
+TEST(CameraSelector, PicksTheTopAndBottomCameraByIdentityNotOrder) {
+  FakeClock clock;
+  FakeV4l2System system(clock);
+  FakeV4l2DeviceConfig bottom, top;
+  bottom.serial = "CAM-B";
+  bottom.busInfo = "usb-0000:01:00.0-1.1";
+  top.serial = "CAM-T";
+  top.busInfo = "usb-0000:01:00.0-1.2";
+  system.addDevice("/dev/video0", bottom);  // enumerates first
+  system.addDevice("/dev/video2", top);
+  CameraSelector wantTop, wantBottom;
+  std::string error;
+  ASSERT_TRUE(parseCameraSelector("v4l2:serial=CAM-T", wantTop, error));
+  ASSERT_TRUE(parseCameraSelector("v4l2:bus=usb-0000:01:00.0-1.1", wantBottom, error));
+  std::string topNode, bottomNode;
+  for (const std::string& node : system.videoNodes()) {
+    V4l2Camera camera(node, system, clock);
+    ASSERT_EQ(camera.open(), 0);
+    if (selects(wantTop, camera.identity())) topNode = node;
+    if (selects(wantBottom, camera.identity())) bottomNode = node;
+  }
+  EXPECT_EQ(topNode, "/dev/video2");
+  EXPECT_EQ(bottomNode, "/dev/video0");
+}
+
+}  // namespace
+}  // namespace rig::drivers

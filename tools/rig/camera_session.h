@@ -18,8 +18,10 @@ namespace rig::cli {
 // Loads a recording; throws rig::Error naming the folder and the field at fault.
 std::shared_ptr<drivers::Recording> loadRecordingOrThrow(const std::string& directory);
 
-// A live V4L2 camera at `device` (/dev/videoN), not opened yet.
-std::unique_ptr<drivers::Camera> makeLiveCamera(const std::string& device);
+// A live camera, not opened yet, from a selector (drivers/camera_selector.h): /dev/videoN,
+// v4l2:serial=S, v4l2:bus=B, gear360, gear360:serial=S, gear360:port=P. Throws UsageError for
+// a bad selector, rig::Error when no V4L2 camera has the identity asked for.
+std::unique_ptr<drivers::Camera> makeLiveCamera(const std::string& spec);
 
 // Opens, configures (the first mode, or the one of `width` x `height` when given) and starts;
 // throws rig::Error naming the camera.

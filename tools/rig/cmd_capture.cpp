@@ -21,7 +21,7 @@ constexpr const char* kSummary =
     "Grabs one synchronized pair: streams the top and bottom camera, pairs their frames by\n"
     "timestamp (mutual nearest, at most --max-skew-ms apart) and writes the first pair at or\n"
     "after --after-ms into DIR as top.png, bottom.png and capture.json (identities, timestamps,\n"
-    "skew, controls). Sources: --replay REC (a recording) or --top DEV --bottom DEV (V4L2).";
+    "skew, controls). Sources: --replay REC (a recording) or --top CAM --bottom CAM (V4L2).";
 
 nlohmann::json identityJson(const rig::drivers::CameraIdentity& identity) {
   return {{"driver", identity.driver},
@@ -35,8 +35,9 @@ int runCapture(int argc, char** argv) {
   rig::cli::Options options("capture", kSummary);
   options.required("out", "DIR", "folder for top.png, bottom.png, capture.json")
       .value("replay", "REC", "take the pair from this recording")
-      .value("top", "DEV", "live top camera (V4L2 node)")
-      .value("bottom", "DEV", "live bottom camera (V4L2 node)")
+      .value("top", "CAM",
+             "live top camera: /dev/videoN, v4l2:serial=S, v4l2:bus=B, gear360[:serial=S|:port=P]")
+      .value("bottom", "CAM", "live bottom camera, same forms as --top")
       .value("frames", "N", "give up after this many frames per camera", "60")
       .value("after-ms", "MS", "skip pairs earlier than this after the first frame", "0")
       .value("max-skew-ms", "MS", "largest accepted top/bottom skew (default: half a frame)")
@@ -46,7 +47,7 @@ int runCapture(int argc, char** argv) {
   if (!options.parse(argc, argv)) return 0;
   const bool live = options.has("top") || options.has("bottom");
   if (live == options.has("replay")) {
-    throw rig::cli::UsageError("give either --replay REC or --top DEV --bottom DEV");
+    throw rig::cli::UsageError("give either --replay REC or --top CAM --bottom CAM");
   }
   if (live && !(options.has("top") && options.has("bottom"))) {
     throw rig::cli::UsageError("live capture needs both --top and --bottom");

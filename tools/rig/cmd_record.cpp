@@ -17,7 +17,7 @@ constexpr const char* kSummary =
     "drivers/RECORDING.md). With --room DIR it takes DIR/top.png and DIR/bottom.png (a rig synth\n"
     "room) and makes a short session of two free-running cameras: the bottom one starts up to\n"
     "half a frame from the top one, its clock drifts by --drift-ppm, and every host timestamp\n"
-    "has latency jitter. With --top DEV --bottom DEV it records live V4L2 cameras instead.";
+    "has latency jitter. With --top CAM --bottom CAM it records live V4L2 cameras instead.";
 
 void recordRoom(const rig::cli::Options& options, const std::string& out) {
   const std::string room = options.text("room");
@@ -87,8 +87,9 @@ int runRecord(int argc, char** argv) {
   rig::cli::Options options("record", kSummary);
   options.required("out", "REC", "recording folder to create")
       .value("room", "DIR", "rig synth room folder holding top.png and bottom.png")
-      .value("top", "DEV", "live top camera, a V4L2 node such as /dev/video0")
-      .value("bottom", "DEV", "live bottom camera")
+      .value("top", "CAM",
+             "live top camera: /dev/videoN, v4l2:serial=S, v4l2:bus=B, gear360[:serial=S|:port=P]")
+      .value("bottom", "CAM", "live bottom camera, same forms as --top")
       .value("frames", "N", "frames per camera", "8")
       .value("fps", "F", "frame rate of the synthetic cameras", "15")
       .value("seed", "S", "seed of the synthetic timing", "1")
@@ -100,7 +101,7 @@ int runRecord(int argc, char** argv) {
   if (!options.parse(argc, argv)) return 0;
   const bool live = options.has("top") || options.has("bottom");
   if (live == options.has("room")) {
-    throw rig::cli::UsageError("give either --room DIR or --top DEV --bottom DEV");
+    throw rig::cli::UsageError("give either --room DIR or --top CAM --bottom CAM");
   }
   if (live && !(options.has("top") && options.has("bottom"))) {
     throw rig::cli::UsageError("live recording needs both --top and --bottom");
