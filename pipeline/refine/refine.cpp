@@ -1,0 +1,319 @@
+// Block-coordinate descent for the refinement energy: closed-form s, Chambolle-Pock R, PCG S.
+#include "pipeline/refine/refine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "pipeline/core/error.h"
+#include "pipeline/shading/parallel_for.h"
+
+namespace rig::refine {
+
+namespace {
+
+// Rows per parallel chunk; reductions keep one partial sum per chunk, added in order, so results
+// do not depend on the thread count.
+constexpr int kRowChunk = 16;
+
+using Plane = std::vector<float>;
+
+struct Grid {
+  int w = 0, h = 0, threads = 1;
+  size_t size() const { return static_cast<size_t>(w) * h; }
+
+  template <typename Body>
+  void rows(const Body& body) const {
+    shading::parallelRanges(h, threads, kRowChunk, [&](int v0, int v1) {
+      for (int v = v0; v < v1; ++v) body(v);
+    });
+  }
+  // Sum over rows of body(v) (a double per row), deterministic.
+  template <typename Body>
+  double sum(const Body& body) const {
+    std::vector<double> partial((h + kRowChunk - 1) / kRowChunk, 0.0);
+    shading::parallelRanges(h, threads, kRowChunk, [&](int v0, int v1) {
+      double s = 0;
+      for (int v = v0; v < v1; ++v) s += body(v);
+      partial[v0 / kRowChunk] = s;
+    });
+    return std::accumulate(partial.begin(), partial.end(), 0.0);
+  }
+};
+
+struct Channel {
+  Plane image, r0, s0, r, s;
+  Plane px, py;  // Chambolle-Pock duals of the TV term, kept across outer iterations
+};
+
+Plane planeOf(const cv::Mat& image, int c) {
+  Plane p(static_cast<size_t>(image.total()));
+  size_t i = 0;
+  for (int v = 0; v < image.rows; ++v) {
+    const auto* row = image.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < image.cols; ++u) p[i++] = row[u][c];
+  }
+  return p;
+}
+
+// |I - s R S|^2 + l1 |grad R|_1 + l2 |grad S|^2 + mu (|R - R0|^2 + |S - S0|^2), one channel.
+double channelEnergy(const Grid& g, const Channel& ch, double scale, const RefineOptions& o) {
+  const float s = static_cast<float>(scale);
+  return g.sum([&](int v) {
+    const size_t base = static_cast<size_t>(v) * g.w;
+    const bool lastRow = v + 1 == g.h;
+    double data = 0, tv = 0, smooth = 0, pull = 0;
+    for (int u = 0; u < g.w; ++u) {
+      const size_t i = base + u;
+      const size_t right = u + 1 == g.w ? base : i + 1;
+      const float e = ch.image[i] - s * ch.r[i] * ch.s[i];
+      data += e * e;
+      const float rx = ch.r[right] - ch.r[i];
+      const float sx = ch.s[right] - ch.s[i];
+      float ry = 0, sy = 0;
+      if (!lastRow) {
+        ry = ch.r[i + g.w] - ch.r[i];
+        sy = ch.s[i + g.w] - ch.s[i];
+      }
+      tv += std::fabs(rx) + std::fabs(ry);
+      smooth += sx * sx + sy * sy;
+      const float dr = ch.r[i] - ch.r0[i];
+      const float ds = ch.s[i] - ch.s0[i];
+      pull += dr * dr + ds * ds;
+    }
+    return data + o.lambdaReflectance * tv + o.lambdaShading * smooth + o.pull * pull;
+  });
+}
+
+double energy(const Grid& g, const std::vector<Channel>& channels, double scale,
+              const RefineOptions& o) {
+  double e = 0;
+  for (const Channel& ch : channels) e += channelEnergy(g, ch, scale, o);
+  return e;
+}
+
+double bestScale(const Grid& g, const std::vector<Channel>& channels) {
+  double num = 0, den = 0;
+  for (const Channel& ch : channels) {
+    num += g.sum([&](int v) {
+      double t = 0;
+      for (size_t i = static_cast<size_t>(v) * g.w, e = i + g.w; i < e; ++i) {
+        t += static_cast<double>(ch.image[i]) * ch.r[i] * ch.s[i];
+      }
+      return t;
+    });
+    den += g.sum([&](int v) {
+      double t = 0;
+      for (size_t i = static_cast<size_t>(v) * g.w, e = i + g.w; i < e; ++i) {
+        const double rs = static_cast<double>(ch.r[i]) * ch.s[i];
+        t += rs * rs;
+      }
+      return t;
+    });
+  }
+  return den > 0 ? num / den : 1.0;
+}
+
+// Chambolle-Pock on min_R sum a R^2 - 2 b R + l1 |grad R|_1, R in [0, 1]:
+// a = s^2 S^2 + mu, b = s S I + mu R0.
+void reflectanceStep(const Grid& g, Channel& ch, double scale, const RefineOptions& o) {
+  const float s = static_cast<float>(scale);
+  const size_t n = g.size();
+  Plane a(n), b(n), bar = ch.r;
+  for (size_t i = 0; i < n; ++i) {
+    a[i] = s * s * ch.s[i] * ch.s[i] + o.pull;
+    b[i] = s * ch.s[i] * ch.image[i] + o.pull * ch.r0[i];
+  }
+  const float tau = 0.25f / o.tvStepBalance;
+  const float sigma = 0.5f * o.tvStepBalance;
+  const float l1 = o.lambdaReflectance;
+  for (int it = 0; it < o.tvIterations; ++it) {
+    // Dual ascent on p = (px, py), projected onto |p| <= l1 per component (anisotropic TV).
+    g.rows([&](int v) {
+      const size_t base = static_cast<size_t>(v) * g.w;
+      const bool lastRow = v + 1 == g.h;
+      for (int u = 0; u < g.w; ++u) {
+        const size_t i = base + u;
+        const size_t right = u + 1 == g.w ? base : i + 1;
+        ch.px[i] = std::clamp(ch.px[i] + sigma * (bar[right] - bar[i]), -l1, l1);
+        ch.py[i] = lastRow ? 0.f : std::clamp(ch.py[i] + sigma * (bar[i + g.w] - bar[i]), -l1, l1);
+      }
+    });
+    // Primal descent: prox of the per-pixel quadratic at R + tau div p, then the box; the
+    // over-relaxed point for the next dual step.
+    g.rows([&](int v) {
+      const size_t base = static_cast<size_t>(v) * g.w;
+      for (int u = 0; u < g.w; ++u) {
+        const size_t i = base + u;
+        const size_t left = u == 0 ? base + g.w - 1 : i - 1;
+        const float divergence = ch.px[i] - ch.px[left] + ch.py[i] - (v > 0 ? ch.py[i - g.w] : 0.f);
+        const float y = ch.r[i] + tau * divergence;
+        const float next = std::clamp((2.f * tau * b[i] + y) / (2.f * tau * a[i] + 1.f), 0.f, 1.f);
+        bar[i] = 2.f * next - ch.r[i];
+        ch.r[i] = next;
+      }
+    });
+  }
+}
+
+// (D + l2 L) S = s R I + mu S0, D = s^2 R^2 + mu, L the grid Laplacian; Jacobi-preconditioned CG
+// from the current S.
+void shadingStep(const Grid& g, Channel& ch, double scale, const RefineOptions& o) {
+  const float s = static_cast<float>(scale);
+  const float l2 = o.lambdaShading;
+  const size_t n = g.size();
+  Plane d(n), rhs(n), inverseDiagonal(n), r(n), z(n), p(n), ap(n);
+  for (size_t i = 0; i < n; ++i) {
+    d[i] = s * s * ch.r[i] * ch.r[i] + o.pull;
+    rhs[i] = s * ch.r[i] * ch.image[i] + o.pull * ch.s0[i];
+  }
+  const auto apply = [&](const Plane& x, Plane& out) {
+    g.rows([&](int v) {
+      const size_t base = static_cast<size_t>(v) * g.w;
+      for (int u = 0; u < g.w; ++u) {
+        const size_t i = base + u;
+        const size_t left = u == 0 ? base + g.w - 1 : i - 1;
+        const size_t right = u + 1 == g.w ? base : i + 1;
+        float laplacian = 2.f * x[i] - x[left] - x[right];
+        if (v > 0) laplacian += x[i] - x[i - g.w];
+        if (v + 1 < g.h) laplacian += x[i] - x[i + g.w];
+        out[i] = d[i] * x[i] + l2 * laplacian;
+      }
+    });
+  };
+  const auto dot = [&](const Plane& x, const Plane& y) {
+    return g.sum([&](int v) {
+      double t = 0;
+      for (size_t i = static_cast<size_t>(v) * g.w, e = i + g.w; i < e; ++i) {
+        t += static_cast<double>(x[i]) * y[i];
+      }
+      return t;
+    });
+  };
+  for (int v = 0; v < g.h; ++v) {
+    const float degree = 2.f + (v > 0 ? 1.f : 0.f) + (v + 1 < g.h ? 1.f : 0.f);
+    for (int u = 0; u < g.w; ++u) {
+      const size_t i = static_cast<size_t>(v) * g.w + u;
+      inverseDiagonal[i] = 1.f / (d[i] + l2 * degree);
+    }
+  }
+  apply(ch.s, ap);
+  for (size_t i = 0; i < n; ++i) {
+    r[i] = rhs[i] - ap[i];
+    z[i] = inverseDiagonal[i] * r[i];
+  }
+  p = z;
+  double rz = dot(r, z);
+  for (int it = 0; it < o.cgIterations && rz > 0; ++it) {
+    apply(p, ap);
+    const double pap = dot(p, ap);
+    if (!(pap > 0)) break;
+    const float alpha = static_cast<float>(rz / pap);
+    for (size_t i = 0; i < n; ++i) {
+      ch.s[i] += alpha * p[i];
+      r[i] -= alpha * ap[i];
+      z[i] = inverseDiagonal[i] * r[i];
+    }
+    const double rzNext = dot(r, z);
+    const float beta = static_cast<float>(rzNext / rz);
+    rz = rzNext;
+    for (size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+  }
+}
+
+void requireInputs(const cv::Mat& image, const cv::Mat& r0, const cv::Mat& s0) {
+  const auto check = [&](const cv::Mat& m, const char* what) {
+    if (m.empty() || m.type() != CV_32FC3) {
+      throw Error(std::string("refinement: ") + what + " must be a non-empty float RGB image");
+    }
+    if (m.size() != image.size()) {
+      throw Error(std::string("refinement: ") + what + " is " + std::to_string(m.cols) + "x" +
+                  std::to_string(m.rows) + " but the image is " + std::to_string(image.cols) + "x" +
+                  std::to_string(image.rows));
+    }
+  };
+  check(image, "image");
+  check(r0, "initial reflectance");
+  check(s0, "initial shading");
+}
+
+}  // namespace
+
+RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
+                              const cv::Mat& shading0, const RefineOptions& options) {
+  requireInputs(image, reflectance0, shading0);
+  if (!(options.lambdaReflectance >= 0 && options.lambdaShading >= 0 && options.pull > 0)) {
+    throw Error("refinement: weights must be >= 0 and the pull > 0");
+  }
+  if (!(options.tvStepBalance > 0)) throw Error("refinement: tv step balance must be positive");
+  Grid g{image.cols, image.rows, std::max(1, options.threads)};
+  cv::Mat clean;
+  cv::patchNaNs(clean = image.clone(), 0.0);
+  clean = cv::max(clean, 0.0);
+  const double mean = cv::mean(clean).dot(cv::Scalar(1, 1, 1, 0)) / 3.0;
+  if (!(mean > 0) || !std::isfinite(mean)) throw Error("refinement: the image is black");
+  const double imageScale = 0.5 / mean;
+
+  std::vector<Channel> channels(3);
+  for (int c = 0; c < 3; ++c) {
+    Channel& ch = channels[c];
+    ch.image = planeOf(clean, c);
+    for (float& x : ch.image) x = static_cast<float>(x * imageScale);
+    ch.r0 = planeOf(reflectance0, c);
+    for (float& x : ch.r0) x = std::isfinite(x) ? std::clamp(x, 0.f, 1.f) : 0.f;
+    ch.s0 = planeOf(shading0, c);
+    for (float& x : ch.s0) x = std::isfinite(x) ? x : 0.f;
+    ch.r = ch.r0;
+    ch.s = ch.s0;
+    ch.px.assign(g.size(), 0.f);
+    ch.py.assign(g.size(), 0.f);
+  }
+  // Put S0 in the image's units, so s starts at 1 and the pull on S compares like with like.
+  const double s0Scale = bestScale(g, channels);
+  if (!(s0Scale > 0) || !std::isfinite(s0Scale)) {
+    throw Error(
+        "refinement: the initial reflectance times shading is zero or cannot explain "
+        "the image");
+  }
+  for (Channel& ch : channels) {
+    for (float& x : ch.s0) x = static_cast<float>(x * s0Scale);
+    ch.s = ch.s0;
+  }
+
+  RefineResult result;
+  double scale = 1.0;
+  double current = energy(g, channels, scale, options);
+  result.energy.push_back(current);
+  for (int outer = 0; outer < options.outerIterations; ++outer) {
+    scale = bestScale(g, channels);
+    for (Channel& ch : channels) {
+      const Plane previous = ch.r;
+      const double before = channelEnergy(g, ch, scale, options);
+      reflectanceStep(g, ch, scale, options);
+      // Chambolle-Pock is not monotone; keep the step only when it paid off.
+      if (channelEnergy(g, ch, scale, options) > before) ch.r = previous;
+      shadingStep(g, ch, scale, options);
+    }
+    current = energy(g, channels, scale, options);
+    result.energy.push_back(current);
+  }
+  result.scale = scale;
+  result.reflectance.create(image.size(), CV_32FC3);
+  result.shading.create(image.size(), CV_32FC3);
+  const float toImage = static_cast<float>(scale / imageScale);
+  size_t i = 0;
+  for (int v = 0; v < image.rows; ++v) {
+    auto* r = result.reflectance.ptr<cv::Vec3f>(v);
+    auto* s = result.shading.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < image.cols; ++u, ++i) {
+      for (int c = 0; c < 3; ++c) {
+        r[u][c] = channels[c].r[i];
+        s[u][c] = channels[c].s[i] * toImage;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace rig::refine

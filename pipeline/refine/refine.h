@@ -1,0 +1,44 @@
+// Joint refinement of reflectance and shading: I ~ s R.S with TV on R and smooth S.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace rig::refine {
+
+// Minimises, per RGB channel, over R in [0, 1], S and the scale s:
+//   E = |I - s R.S|^2 + lambdaReflectance |grad R|_1 + lambdaShading |grad S|^2
+//       + pull (|R - R0|^2 + |S - S0|^2)
+// (sums over pixels and channels; forward differences, wrapping across the seam, none past the
+// last row). The image is first divided by its mean and doubled (mean 0.5, the range the
+// weights are meant for) and S0 scaled by least squares so that R0.S0 matches it; the energy is
+// in those units. Block-coordinate descent, each outer iteration: s in closed form; R by
+// diagonally preconditioned Chambolle-Pock on the TV-L1 problem (warm-started duals), kept only
+// if the energy went down; S by Jacobi-preconditioned conjugate gradients on its quadratic
+// (which never increases it). So the energy never increases from one outer iteration to the next.
+struct RefineOptions {
+  float lambdaReflectance = 0.1f;  // lambda1
+  float lambdaShading = 10.f;      // lambda2
+  float pull = 0.01f;              // mu: weak, so the data and priors decide (see README)
+  int outerIterations = 4;
+  int tvIterations = 40;      // Chambolle-Pock steps per outer iteration
+  int cgIterations = 25;      // conjugate-gradient steps per outer iteration and channel
+  float tvStepBalance = 1.f;  // primal step 1/(4c), dual step c/2 (tau sigma |K|^2 <= 1)
+  int threads = 2;
+};
+
+struct RefineResult {
+  cv::Mat reflectance;         // CV_32FC3 in [0, 1]
+  cv::Mat shading;             // CV_32FC3 in the image's units: image ~ reflectance . shading
+  double scale = 1;            // s of the normalised problem
+  std::vector<double> energy;  // energy[0] at the start, then after each outer iteration
+};
+
+// image: CV_32FC3 linear RGB; reflectance0, shading0: CV_32FC3 of the same size (shading0 in
+// any units, only its shape matters). Throws rig::Error for mismatched sizes or types, a black
+// image or a shading0 that cannot explain it (R0.S0 all zero).
+RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
+                              const cv::Mat& shading0, const RefineOptions& options = {});
+
+}  // namespace rig::refine

@@ -1,0 +1,42 @@
+// A minimal parallel-for over std::thread for the shading and refinement passes.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace rig::shading {
+
+// Calls body(begin, end) over chunks of [0, count) on `threads` threads. Every index is computed
+// independently of the split, so results do not depend on the thread count.
+template <typename Body>
+void parallelRanges(int count, int threads, int chunk, const Body& body) {
+  chunk = std::max(1, chunk);
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failureMutex;
+  auto worker = [&] {
+    try {
+      for (int begin = next.fetch_add(chunk); begin < count; begin = next.fetch_add(chunk)) {
+        body(begin, std::min(count, begin + chunk));
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failureMutex);
+      if (!failure) failure = std::current_exception();
+      next = count;
+    }
+  };
+  const int chunks = (count + chunk - 1) / chunk;
+  const int extra = std::max(0, std::min(threads, chunks) - 1);
+  std::vector<std::thread> pool;
+  pool.reserve(extra);
+  for (int t = 0; t < extra; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace rig::shading

@@ -1,0 +1,53 @@
+// Diffuse shading of every pixel from the near-field light at its own 3D point, fast.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "pipeline/envlight/near_field_light.h"
+
+namespace rig::shading {
+
+// The approximation (chosen by measurement, see pipeline/shading/README.md): illumination maps
+// are computed only at a grid of probe pixels, from a block-averaged copy of the point cloud,
+// projected to order-2 SH; every pixel blends the SH of its four surrounding probes, weighted by
+// image distance and by how far the pixel lies from each probe's tangent plane, and evaluates
+// the blend at its own normal. A pixel on no surrounding probe's surface gets its own map.
+struct ShadingOptions {
+  int probeSpacing = 8;          // pixels between probes along both axes
+  int probeMapHeight = 64;       // each probe's map is probeMapHeight x 2 probeMapHeight
+  int lightHeight = 64;          // light cloud block-averaged to this height (at most the input)
+  int projectionHeight = 32;     // maps taller than this are area-averaged to it before the SH
+                                 // projection (order 2 loses nothing; the average is what a
+                                 // coarse texel should show, not its one nearest light)
+  float probeOffset = 0.01f;     // probe lifted off its surface by this share of its depth
+  float planeTolerance = 0.02f;  // plane distance, as a share of depth, of weight e^-1
+  float fallbackWeight = 0.1f;   // below this best plane weight a pixel gets its own probe
+  int threads = 2;
+};
+
+struct ShadingStats {
+  int probes = 0;          // grid probes evaluated
+  int fallbackPixels = 0;  // pixels that got their own probe
+  int lightCount = 0;      // lights in the block-averaged cloud
+};
+
+// linearRgb: CV_32FC3 linear radiance (the top image, which is also the light); depth: CV_32F
+// radial metres (0 = invalid); normals: CV_32FC3 unit, facing the camera, (0,0,0) = none. All of
+// one W = 2H size. Returns CV_32FC3 shading (irradiance / pi, so image = reflectance * shading);
+// pixels without depth or normal get 0. Throws rig::Error for mismatched or malformed inputs.
+cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat& normals,
+                   const ShadingOptions& options = {}, ShadingStats* stats = nullptr);
+
+// The light the probes see: linearRgb and depth averaged over f x f blocks (valid pixels only),
+// f the largest divisor of the height with height / f >= lightHeight.
+envlight::NearFieldLight blockAveragedLight(const cv::Mat& linearRgb, const cv::Mat& depth,
+                                            int lightHeight);
+
+// Where the map of a surface point is taken: lifted by `offset` x depth along its normal, or,
+// when that lands behind the light's own surface, pulled towards the camera instead; always a
+// point light.illuminationMap() accepts.
+Eigen::Vector3d probePoint(const envlight::NearFieldLight& light, const Eigen::Vector3f& point,
+                           const Eigen::Vector3f& normal, float offset = 0.01f);
+
+}  // namespace rig::shading
