@@ -9,7 +9,9 @@
 #include "drivers/fake/fake_clock.h"
 #include "drivers/fake/fake_v4l2.h"
 #include "drivers/gear360/chunk_demuxer.h"
+#include "drivers/gear360/hevc_decoder.h"
 #include "drivers/v4l2/v4l2_camera.h"
+#include "tests/drivers/hevc_test_clip.h"
 
 namespace {
 
@@ -68,6 +70,35 @@ void BM_V4l2Frame(benchmark::State& state) {
   state.SetLabel(encoding == FrameEncoding::Yuyv ? "yuyv 1920x960" : "mjpeg 1920x960");
 }
 BENCHMARK(BM_V4l2Frame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Software (or V4L2 M2M) HEVC decoding plus conversion to RGB of one 1920x960 frame, the
+// Gear 360's 30 fps profile; the clip is encoded with libx265 before timing.
+void BM_HevcDecode(benchmark::State& state) {
+  static const auto packets = testing::encodeHevcClip(8, 1920, 960);
+  if (packets.empty()) {
+    state.SkipWithError("no libx265 encoder for the clip");
+    return;
+  }
+  int error = 0;
+  std::string chosen;
+  size_t next = 0;
+  std::unique_ptr<VideoDecoder> decoder;
+  std::vector<cv::Mat> pictures;
+  for (auto _ : state) {
+    if (next == 0) {
+      // Restart at the key frame with a fresh decoder (outside the timing).
+      state.PauseTiming();
+      decoder = makeHevcDecoder(error, &chosen);
+      state.ResumeTiming();
+    }
+    pictures.clear();
+    decoder->decode(packets[next].data(), packets[next].size(), pictures);
+    benchmark::DoNotOptimize(pictures.data());
+    next = (next + 1) % packets.size();
+  }
+  state.SetLabel(chosen + " 1920x960");
+}
+BENCHMARK(BM_HevcDecode)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
