@@ -7,6 +7,17 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RIG_TEST_CLIP_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(RIG_TEST_CLIP_ASAN)
+// libx265 3.5 leaks a few KiB per encoder it opens (FrameFilter::init); that is its bug, not
+// ours, and only the test clip uses the encoder.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libx265.so\n"; }
+#endif
+
 namespace rig::drivers::testing {
 
 cv::Mat testPicture(int k, int width, int height) {
