@@ -4,8 +4,9 @@
 // requantizes 16 lanes at a time with the fixed_point.h arithmetic. Compiled with
 // -mavx512f -mavx512bw -mavx512vl -mavx512vnni; only called when the CPU reports those.
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*() values, which trips a false
-// -Wmaybe-uninitialized inside its own headers (GCC bug 105593).
+// -Wmaybe-uninitialized (-Wuninitialized with sanitizers) inside its own headers (GCC bug 105593).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 
 #include <cstring>
@@ -112,7 +113,8 @@ inline void sharedTile(const PatchSource& src, int pixel0, int valid, const Pack
   const bool gather = src.pixelStride % 4 == 0 && (perVector - 1) * src.pixelStride + 4 <= 64 &&
                       valid == Rows * perVector;
   const int stepDwords = static_cast<int>(src.pixelStride / 4);
-  const __mmask16 loadMask = static_cast<__mmask16>((1u << ((perVector - 1) * stepDwords + 1)) - 1);
+  const int dwordsToLoad = gather ? (perVector - 1) * stepDwords + 1 : 1;  // <= 16 when gathering
+  const __mmask16 loadMask = static_cast<__mmask16>((1u << dwordsToLoad) - 1);
   alignas(64) int32_t index[kLanes];
   for (int l = 0; l < kLanes; ++l) index[l] = (l / lanes) * stepDwords;
   const __m512i lanesToDwords = _mm512_load_si512(index);

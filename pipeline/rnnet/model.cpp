@@ -20,7 +20,9 @@ Model::Model(Model&&) noexcept = default;
 Model& Model::operator=(Model&&) noexcept = default;
 Model::~Model() = default;
 
-Model Model::load(const std::string& path) { return fromGraph(readModelFile(path)); }
+Model Model::load(const std::string& path) {
+  return fromGraph(readModelFile(path));
+}
 
 Model Model::fromGraph(Graph graph) {
   Model m;
@@ -36,7 +38,9 @@ Model Model::fromGraph(Graph graph) {
   return m;
 }
 
-void Model::save(const std::string& path) const { writeModelFile(path, graph_); }
+void Model::save(const std::string& path) const {
+  writeModelFile(path, graph_);
+}
 
 const Model::Plans& Model::plansFor(const Int8Kernel* kernel) const {
   std::lock_guard<std::mutex> lock(*plansMutex_);
@@ -75,34 +79,49 @@ std::pair<Tensor, Tensor> Model::runTensor(const Tensor& input, const RunOptions
   const TensorRecycler::Scope recycling(recycler_.get());
 
   std::vector<Tensor> values(graph_.numValues);
-  values[graph_.input] = input;
+  // The caller's input is read in place, not copied.
+  auto value = [&](int id) -> const Tensor& { return id == graph_.input ? input : values[id]; };
   if (options.observer) options.observer(graph_.input, input);
   for (size_t i = 0; i < graph_.nodes.size(); ++i) {
     const Node& n = graph_.nodes[i];
-    const Tensor& a = values[n.inputs[0]];
+    const Tensor& a = value(n.inputs[0]);
     Tensor out;
     switch (n.op) {
-      case OpType::InputNorm: out = inputNorm(a, n, pool); break;
+      case OpType::InputNorm:
+        out = inputNorm(a, n, pool);
+        break;
       case OpType::Conv:
         out = n.quantized ? convInt8(a, n, plans.int8Conv[i], pool)
                           : convFloat(a, n, plans.floatConv[i], pool);
         break;
-      case OpType::MaxPool: out = maxPool(a, n, pool); break;
-      case OpType::AvgPool: out = avgPool(a, n); break;
-      case OpType::Upsample: out = upsample(a, n, pool); break;
-      case OpType::Add: out = add(a, values[n.inputs[1]], n, pool); break;
-      case OpType::Sigmoid: out = sigmoid(a, pool); break;
-      case OpType::NormalizeFacing: out = normalizeFacing(a, n, pool); break;
-      case OpType::Quantize: out = quantize(a, n, pool); break;
+      case OpType::MaxPool:
+        out = maxPool(a, n, pool);
+        break;
+      case OpType::AvgPool:
+        out = avgPool(a, n);
+        break;
+      case OpType::Upsample:
+        out = upsample(a, n, pool);
+        break;
+      case OpType::Add:
+        out = add(a, value(n.inputs[1]), n, pool);
+        break;
+      case OpType::Sigmoid:
+        out = sigmoid(a, pool);
+        break;
+      case OpType::NormalizeFacing:
+        out = normalizeFacing(a, n, pool);
+        break;
+      case OpType::Quantize:
+        out = quantize(a, n, pool);
+        break;
     }
     if (options.observer) options.observer(n.output, out);
     values[n.output] = std::move(out);
     for (int in : n.inputs)
-      if (lastUse_[in] == static_cast<int>(i) && in != graph_.reflectance && in != graph_.normal) {
-        recycler_->give(std::move(values[in].f));
-        recycler_->give(std::move(values[in].u8));
-        values[in] = Tensor();
-      }
+      if (lastUse_[in] == static_cast<int>(i) && in != graph_.input && in != graph_.reflectance &&
+          in != graph_.normal)
+        recycler_->give(std::move(values[in]));
   }
   return {std::move(values[graph_.reflectance]), std::move(values[graph_.normal])};
 }
@@ -135,9 +154,16 @@ cv::Mat toMat(const Tensor& t) {
 
 }  // namespace
 
+void Model::recycle(std::pair<Tensor, Tensor>&& outputs) const {
+  recycler_->give(std::move(outputs.first));
+  recycler_->give(std::move(outputs.second));
+}
+
 Prediction Model::run(const cv::Mat& rgb, const cv::Mat& depth, const RunOptions& options) const {
-  auto [reflectance, normal] = runTensor(makeInputTensor(rgb, depth), options);
-  return {toMat(reflectance), toMat(normal)};
+  auto outputs = runTensor(makeInputTensor(rgb, depth), options);
+  Prediction p{toMat(outputs.first), toMat(outputs.second)};
+  recycle(std::move(outputs));
+  return p;
 }
 
 }  // namespace rig::rnnet

@@ -50,6 +50,8 @@ class Model {
   // Runs on one Model are serialised (they share its worker threads and buffers); use one
   // Model per concurrent caller.
   std::pair<Tensor, Tensor> runTensor(const Tensor& input, const RunOptions& options) const;
+  // Hands runTensor's outputs back so the next run reuses their memory.
+  void recycle(std::pair<Tensor, Tensor>&& outputs) const;
 
  private:
   Model() = default;

@@ -12,19 +12,25 @@ thread_local TensorRecycler* installed = nullptr;
 TensorRecycler::Scope::Scope(TensorRecycler* recycler) : previous_(installed) {
   installed = recycler;
 }
-TensorRecycler::Scope::~Scope() { installed = previous_; }
-TensorRecycler* TensorRecycler::current() { return installed; }
+TensorRecycler::Scope::~Scope() {
+  installed = previous_;
+}
+TensorRecycler* TensorRecycler::current() {
+  return installed;
+}
 
 template <typename T>
 std::vector<T> TensorRecycler::take(std::vector<std::vector<T>>& free, size_t n) {
   // Smallest free buffer that is big enough; a bigger one is better than a fresh allocation.
+  // Shrinking a vector writes nothing, so a recycled buffer costs no pass over its memory
+  // (its old contents remain: every op overwrites all of its output).
   auto best = free.end();
   for (auto it = free.begin(); it != free.end(); ++it)
-    if (it->capacity() >= n && (best == free.end() || it->capacity() < best->capacity())) best = it;
+    if (it->size() >= n && (best == free.end() || it->size() < best->size())) best = it;
   if (best == free.end()) return std::vector<T>(n);
   std::vector<T> v = std::move(*best);
   free.erase(best);
-  v.assign(n, T{});
+  v.resize(n);
   return v;
 }
 
@@ -45,6 +51,12 @@ void TensorRecycler::give(std::vector<uint8_t>&& v) {
   if (v.capacity() < 16384) return;
   std::lock_guard<std::mutex> lock(mutex_);
   bytes_.push_back(std::move(v));
+}
+
+void TensorRecycler::give(Tensor&& t) {
+  give(std::move(t.f));
+  give(std::move(t.u8));
+  t = Tensor();
 }
 
 Tensor Tensor::makeFloat(int h, int w, int c) {

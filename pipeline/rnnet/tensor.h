@@ -13,12 +13,15 @@ namespace rig::rnnet {
 // activations do not return to the OS and fault their pages in again each time (which costs
 // more than the arithmetic of the cheap full-resolution layers). Model::runTensor installs one
 // on its thread for the duration of a run; Tensor::make* take from it when installed.
+struct Tensor;
+
 class TensorRecycler {
  public:
   std::vector<float> takeFloats(size_t n);
   std::vector<uint8_t> takeBytes(size_t n);
   void give(std::vector<float>&& v);
   void give(std::vector<uint8_t>&& v);
+  void give(Tensor&& t);
 
   // Installs `recycler` for the calling thread until the scope ends.
   class Scope {
@@ -49,7 +52,8 @@ struct Tensor {
   std::vector<uint8_t> u8;  // quantized data, [y][x][c]
 
   size_t elements() const { return static_cast<size_t>(height) * width * channels; }
-  // Zero-filled.
+  // Zero-filled, except when a TensorRecycler is installed: then the contents are unspecified
+  // (recycled), which is fine for the graph ops since each writes every output element.
   static Tensor makeFloat(int h, int w, int c);
   static Tensor makeQuantized(int h, int w, int c, QuantParams q);
 };

@@ -11,6 +11,7 @@
 // OpenCV's best case; the int8 target is checked against the faster of the two.
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +21,6 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 #include <string>
-#include <sys/resource.h>
 
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/quantize.h"
@@ -73,10 +73,10 @@ std::unique_ptr<Arch> prepare(const std::string& name, const Tensor& input) {
   const fs::path floatPath = dir / (name + ".rnnet"), int8Path = dir / (name + "_int8.rnnet");
   const fs::path wrapOnnx = dir / (name + ".onnx"), zeroOnnx = dir / (name + "_zeropad.onnx");
   if (!fs::exists(floatPath) || !fs::exists(wrapOnnx) || !fs::exists(zeroOnnx)) {
-    const std::string command = "/usr/bin/python3 " RIG_SOURCE_DIR "/tools/rnnet/export.py --preset " +
-                                name + " --random 1 --out " + floatPath.string() + " --onnx " +
-                                wrapOnnx.string() + " --onnx-zero-pad " + zeroOnnx.string() +
-                                " --onnx-size 512x1024 2>/dev/null";
+    const std::string command =
+        "/usr/bin/python3 " RIG_SOURCE_DIR "/tools/rnnet/export.py --preset " + name +
+        " --random 1 --out " + floatPath.string() + " --onnx " + wrapOnnx.string() +
+        " --onnx-zero-pad " + zeroOnnx.string() + " --onnx-size 512x1024 2>/dev/null";
     std::fprintf(stderr, "rnnet_bench: exporting %s models: %s\n", name.c_str(), command.c_str());
     if (std::system(command.c_str()) != 0) {
       arch->error = "export failed (needs /usr/bin/python3 with python3-torch and python3-onnx)";
@@ -113,7 +113,8 @@ void setCpuCounter(benchmark::State& state, double cpuSeconds) {
 
 void setCounters(benchmark::State& state, const Arch& arch) {
   state.counters["GMAC"] = arch.macs / 1e9;
-  state.counters["GOPS"] = benchmark::Counter(2.0 * arch.macs / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GOPS"] =
+      benchmark::Counter(2.0 * arch.macs / 1e9, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["threads"] = benchThreads();
 }
 
@@ -129,7 +130,11 @@ void runOurs(benchmark::State& state, const Arch* arch, const Tensor* input, boo
   const Model& model = int8 ? *arch->int8Model : *arch->floatModel;
   model.runTensor(*input, options);  // warm-up: packs weights once
   const double cpu0 = processCpuSeconds();
-  for (auto _ : state) benchmark::DoNotOptimize(model.runTensor(*input, options));
+  for (auto _ : state) {
+    auto outputs = model.runTensor(*input, options);
+    benchmark::DoNotOptimize(outputs.first.f.data());
+    model.recycle(std::move(outputs));  // as OpenCV keeps its output blobs between runs
+  }
   setCpuCounter(state, processCpuSeconds() - cpu0);
   setCounters(state, *arch);
 }
@@ -176,16 +181,31 @@ int main(int argc, char** argv) {
     arches[name] = prepare(name, input);
     Arch* a = arches[name].get();
     const std::string prefix = "rnnet_512x1024/" + name + "/";
-    benchmark::RegisterBenchmark((prefix + "ours_int8").c_str(), runOurs, a, &input, true, KernelChoice::Auto)
-        ->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
-    benchmark::RegisterBenchmark((prefix + "ours_int8_scalar").c_str(), runOurs, a, &input, true, KernelChoice::Scalar)
-        ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
-    benchmark::RegisterBenchmark((prefix + "ours_float").c_str(), runOurs, a, &input, false, KernelChoice::Auto)
-        ->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
-    benchmark::RegisterBenchmark((prefix + "opencv_dnn_fp32_wrap").c_str(), runOpenCv, a, &input, false)
-        ->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
-    benchmark::RegisterBenchmark((prefix + "opencv_dnn_fp32_zeropad").c_str(), runOpenCv, a, &input, true)
-        ->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+    benchmark::RegisterBenchmark((prefix + "ours_int8").c_str(), runOurs, a, &input, true,
+                                 KernelChoice::Auto)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(5)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark((prefix + "ours_int8_scalar").c_str(), runOurs, a, &input, true,
+                                 KernelChoice::Scalar)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark((prefix + "ours_float").c_str(), runOurs, a, &input, false,
+                                 KernelChoice::Auto)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(2)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark((prefix + "opencv_dnn_fp32_wrap").c_str(), runOpenCv, a, &input,
+                                 false)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(5)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark((prefix + "opencv_dnn_fp32_zeropad").c_str(), runOpenCv, a, &input,
+                                 true)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(5)
+        ->UseRealTime();
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
