@@ -143,6 +143,43 @@ NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth)
     }
   }
   if (x_.empty()) throw Error("depth map: no valid depth (all pixels are 0, NaN or inf)");
+  linkSurfaceNeighbours();
+}
+
+void NearFieldLight::linkSurfaceNeighbours() {
+  // Neighbours whose depths differ by more than this are taken to be on different surfaces
+  // (an occlusion edge), so no splat stretches across the gap between them.
+  constexpr float kSameSurfaceRatio = 1.1f;
+  const int w = depth_.cols;
+  const int h = depth_.rows;
+  std::vector<uint32_t> lightAt(static_cast<size_t>(w) * h, kNoTexel);
+  uint32_t next = 0;
+  for (int v = 0; v < h; ++v) {
+    const float* d = depth_.ptr<float>(v);
+    for (int u = 0; u < w; ++u) {
+      if (d[u] > 0.f && std::isfinite(d[u])) lightAt[static_cast<size_t>(v) * w + u] = next++;
+    }
+  }
+  rightOf_.assign(x_.size(), kNoTexel);
+  downOf_.assign(x_.size(), kNoTexel);
+  const auto sameSurface = [&](float a, float b) {
+    return a <= kSameSurfaceRatio * b && b <= kSameSurfaceRatio * a;
+  };
+  for (int v = 0; v < h; ++v) {
+    const float* d = depth_.ptr<float>(v);
+    const float* below = v + 1 < h ? depth_.ptr<float>(v + 1) : nullptr;
+    for (int u = 0; u < w; ++u) {
+      const uint32_t i = lightAt[static_cast<size_t>(v) * w + u];
+      if (i == kNoTexel) continue;
+      const int r = u + 1 < w ? u + 1 : 0;
+      const uint32_t right = lightAt[static_cast<size_t>(v) * w + r];
+      if (right != kNoTexel && sameSurface(d[u], d[r])) rightOf_[i] = right;
+      if (below) {
+        const uint32_t down = lightAt[static_cast<size_t>(v + 1) * w + u];
+        if (down != kNoTexel && sameSurface(d[u], below[u])) downOf_[i] = down;
+      }
+    }
+  }
 }
 
 void NearFieldLight::requireProbePoint(const Eigen::Vector3d& at,
@@ -228,8 +265,15 @@ const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
   const float inverseRowAngle = 1.f / texelRowAngle;
   const float inverseColumnAngle = 1.f / texelColumnAngle;
   thread_local std::vector<Splat> splats;
+  // With splats, every light's landing is kept so a light can see where its capture
+  // neighbours landed: the footprint of its pixel, foreshortening included.
+  thread_local std::vector<float> allColumn, allRow;
   splats.clear();
   const size_t count = x_.size();
+  if (options.splat) {
+    allColumn.resize(count);
+    allRow.resize(count);
+  }
   for (size_t start = 0; start < count; start += kBlock) {
     const size_t n = std::min(kBlock, count - start);
     land(start, n);
@@ -238,8 +282,10 @@ const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
       zbuffer.offer(landTexel[k], landDistanceSq[k], static_cast<uint32_t>(start + k));
     }
     if (!options.splat) continue;
-    // Footprint of the light's source pixel seen from the map point, in texels; surface
-    // orientation is unknown, so the pixel is taken as facing the camera.
+    std::copy(landColumn, landColumn + n, allColumn.data() + start);
+    std::copy(landRow, landRow + n, allRow.data() + start);
+    // Footprint of the light's source pixel seen from the map point, in texels, as if the pixel
+    // faced the camera: the fallback where a capture neighbour is missing.
     const float* extentV = extentV_.data() + start;
     const float* extentH = extentH_.data() + start;
     for (size_t k = 0; k < n; ++k) {
@@ -248,7 +294,7 @@ const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
       footColumns[k] = extentH[k] * inverseColumnAngle / horizontal;
     }
     for (size_t k = 0; k < n; ++k) {
-      if ((footRows[k] > 1.f || footColumns[k] > 1.f) && landDistanceSq[k] != inf) {
+      if (landDistanceSq[k] != inf) {
         splats.push_back({static_cast<uint32_t>(start + k), landColumn[k], landRow[k],
                           landDistanceSq[k], footRows[k], footColumns[k]});
       }
@@ -262,7 +308,23 @@ const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
   if (options.splat) {
     zbuffer.splatted.assign(zbuffer.key.size(), 0);
     zbuffer.splatOffsetSq.resize(zbuffer.key.size());
-    for (const Splat& sp : splats) {
+    const float halfTurn = 0.5f * static_cast<float>(w);
+    for (Splat& sp : splats) {
+      // Where the right and lower capture neighbours landed (same surface only): the pixel's
+      // footprint spans the parallelogram of those two steps, centred on the light.
+      const uint32_t right = rightOf_[sp.light];
+      const uint32_t down = downOf_[sp.light];
+      if (right != kNoTexel && down != kNoTexel) {
+        float rightColumn = allColumn[right] - sp.column;
+        float downColumn = allColumn[down] - sp.column;
+        rightColumn += rightColumn > halfTurn ? -w : (rightColumn < -halfTurn ? w : 0.f);
+        downColumn += downColumn > halfTurn ? -w : (downColumn < -halfTurn ? w : 0.f);
+        const float rightRow = allRow[right] - sp.row;
+        const float downRow = allRow[down] - sp.row;
+        sp.columns = std::fabs(rightColumn) + std::fabs(downColumn);
+        sp.rows = std::fabs(rightRow) + std::fabs(downRow);
+      }
+      if (!(sp.rows > 1.f || sp.columns > 1.f)) continue;
       const int rowSpan = std::min(maxSplat, std::max(1, static_cast<int>(std::ceil(sp.rows))));
       const int columnSpan =
           std::min(maxSplat, std::max(1, static_cast<int>(std::ceil(sp.columns))));

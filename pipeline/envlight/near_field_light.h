@@ -19,7 +19,7 @@ struct MapOptions {
   bool splat = false;
   // Cap on the splat footprint, in texels per side, so a light right next to the map point
   // cannot cost a whole map.
-  int maxSplatTexels = 9;
+  int maxSplatTexels = 16;
 };
 
 // Built once per capture and reused for many maps: the point cloud is kept as flat arrays in
@@ -65,6 +65,10 @@ class NearFieldLight {
   const std::vector<uint64_t>& shownLights(const Eigen::Vector3d& at, cv::Size size,
                                            const MapOptions& options) const;
 
+  // For each light, the light of the capture pixel right of / below it when both lie on one
+  // surface (else kNoTexel): the splat footprint follows the surface's foreshortening.
+  void linkSurfaceNeighbours();
+
   Equirect capture_;
   cv::Mat depth_;
   // Positions as a structure of arrays (the per-map pass vectorises over them), the metric size
@@ -73,6 +77,7 @@ class NearFieldLight {
   std::vector<float> x_, y_, z_;
   std::vector<float> extentV_, extentH_;
   std::vector<cv::Vec3f> colors_;
+  std::vector<uint32_t> rightOf_, downOf_;
 };
 
 // Validates the pair used to build a light and prints nothing: the same checks as the
