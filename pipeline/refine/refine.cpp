@@ -43,6 +43,7 @@ struct Grid {
 };
 
 struct Channel {
+  const Plane* weight = nullptr;  // data-term weight per pixel, shared by the channels
   Plane image, r0, s0, r, s;
   Plane px, py;  // Chambolle-Pock duals of the TV term, kept across outer iterations
 };
@@ -68,7 +69,7 @@ double channelEnergy(const Grid& g, const Channel& ch, double scale, const Refin
       const size_t i = base + u;
       const size_t right = u + 1 == g.w ? base : i + 1;
       const float e = ch.image[i] - s * ch.r[i] * ch.s[i];
-      data += e * e;
+      data += (*ch.weight)[i] * e * e;
       const float rx = ch.r[right] - ch.r[i];
       const float sx = ch.s[right] - ch.s[i];
       float ry = 0, sy = 0;
@@ -99,7 +100,7 @@ double bestScale(const Grid& g, const std::vector<Channel>& channels) {
     num += g.sum([&](int v) {
       double t = 0;
       for (size_t i = static_cast<size_t>(v) * g.w, e = i + g.w; i < e; ++i) {
-        t += static_cast<double>(ch.image[i]) * ch.r[i] * ch.s[i];
+        t += static_cast<double>((*ch.weight)[i]) * ch.image[i] * ch.r[i] * ch.s[i];
       }
       return t;
     });
@@ -107,7 +108,7 @@ double bestScale(const Grid& g, const std::vector<Channel>& channels) {
       double t = 0;
       for (size_t i = static_cast<size_t>(v) * g.w, e = i + g.w; i < e; ++i) {
         const double rs = static_cast<double>(ch.r[i]) * ch.s[i];
-        t += rs * rs;
+        t += (*ch.weight)[i] * rs * rs;
       }
       return t;
     });
@@ -122,8 +123,9 @@ void reflectanceStep(const Grid& g, Channel& ch, double scale, const RefineOptio
   const size_t n = g.size();
   Plane a(n), b(n), bar = ch.r;
   for (size_t i = 0; i < n; ++i) {
-    a[i] = s * s * ch.s[i] * ch.s[i] + o.pull;
-    b[i] = s * ch.s[i] * ch.image[i] + o.pull * ch.r0[i];
+    const float wt = (*ch.weight)[i];
+    a[i] = wt * s * s * ch.s[i] * ch.s[i] + o.pull;
+    b[i] = wt * s * ch.s[i] * ch.image[i] + o.pull * ch.r0[i];
   }
   const float tau = 0.25f / o.tvStepBalance;
   const float sigma = 0.5f * o.tvStepBalance;
@@ -165,8 +167,9 @@ void shadingStep(const Grid& g, Channel& ch, double scale, const RefineOptions& 
   const size_t n = g.size();
   Plane d(n), rhs(n), inverseDiagonal(n), r(n), z(n), p(n), ap(n);
   for (size_t i = 0; i < n; ++i) {
-    d[i] = s * s * ch.r[i] * ch.r[i] + o.pull;
-    rhs[i] = s * ch.r[i] * ch.image[i] + o.pull * ch.s0[i];
+    const float wt = (*ch.weight)[i];
+    d[i] = wt * s * s * ch.r[i] * ch.r[i] + o.pull;
+    rhs[i] = wt * s * ch.r[i] * ch.image[i] + o.pull * ch.s0[i];
   }
   const auto apply = [&](const Plane& x, Plane& out) {
     g.rows([&](int v) {
@@ -251,13 +254,35 @@ RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
   cv::Mat clean;
   cv::patchNaNs(clean = image.clone(), 0.0);
   clean = cv::max(clean, 0.0);
-  const double mean = cv::mean(clean).dot(cv::Scalar(1, 1, 1, 0)) / 3.0;
-  if (!(mean > 0) || !std::isfinite(mean)) throw Error("refinement: the image is black");
-  const double imageScale = 0.5 / mean;
+  // Light sources and highlights (far above the typical pixel) are no reflectance times
+  // shading: they leave the data term, and the normalisation ignores them.
+  std::vector<float> brightness(g.size());
+  for (int v = 0, i = 0; v < image.rows; ++v) {
+    const auto* row = clean.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < image.cols; ++u, ++i) {
+      brightness[i] = std::max({row[u][0], row[u][1], row[u][2]});
+    }
+  }
+  std::vector<float> sorted = brightness;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const float median = sorted[sorted.size() / 2];
+  if (!(median > 0.f)) throw Error("refinement: the image is black");
+  Plane weight(g.size());
+  double sum = 0;
+  size_t kept = 0;
+  for (size_t i = 0; i < g.size(); ++i) {
+    weight[i] = brightness[i] <= options.brightClip * median ? 1.f : 0.f;
+    if (weight[i] > 0.f) {
+      sum += brightness[i];
+      ++kept;
+    }
+  }
+  const double imageScale = 0.5 * kept / sum;
 
   std::vector<Channel> channels(3);
   for (int c = 0; c < 3; ++c) {
     Channel& ch = channels[c];
+    ch.weight = &weight;
     ch.image = planeOf(clean, c);
     for (float& x : ch.image) x = static_cast<float>(x * imageScale);
     ch.r0 = planeOf(reflectance0, c);

@@ -11,19 +11,24 @@ namespace rig::refine {
 //   E = |I - s R.S|^2 + lambdaReflectance |grad R|_1 + lambdaShading |grad S|^2
 //       + pull (|R - R0|^2 + |S - S0|^2)
 // (sums over pixels and channels; forward differences, wrapping across the seam, none past the
-// last row). The image is first divided by its mean and doubled (mean 0.5, the range the
-// weights are meant for) and S0 scaled by least squares so that R0.S0 matches it; the energy is
-// in those units. Block-coordinate descent, each outer iteration: s in closed form; R by
-// diagonally preconditioned Chambolle-Pock on the TV-L1 problem (warm-started duals), kept only
-// if the energy went down; S by Jacobi-preconditioned conjugate gradients on its quadratic
-// (which never increases it). So the energy never increases from one outer iteration to the next.
+// last row). The image is first scaled so that its mean max-channel value over the data pixels is
+// 0.5 (the range the weights are meant for) and S0 scaled by least squares so that R0.S0 matches
+// it; the energy is in those units. Block-coordinate descent, each outer iteration: s in closed
+// form; R by diagonally preconditioned Chambolle-Pock on the TV-L1 problem (warm-started duals),
+// kept only if the energy went down; S by Jacobi-preconditioned conjugate gradients on its
+// quadratic (which never increases it). So the energy never increases from one outer iteration to
+// the next.
 struct RefineOptions {
   float lambdaReflectance = 0.1f;  // lambda1
   float lambdaShading = 10.f;      // lambda2
   float pull = 0.01f;              // mu: weak, so the data and priors decide (see README)
   int outerIterations = 4;
-  int tvIterations = 40;      // Chambolle-Pock steps per outer iteration
-  int cgIterations = 25;      // conjugate-gradient steps per outer iteration and channel
+  int tvIterations = 40;  // Chambolle-Pock steps per outer iteration
+  int cgIterations = 25;  // conjugate-gradient steps per outer iteration and channel
+  // Pixels brighter (max channel) than brightClip x the median are light sources or highlights,
+  // which R.S cannot explain: they are left out of the data term (their R and S follow the
+  // priors).
+  float brightClip = 8.f;
   float tvStepBalance = 1.f;  // primal step 1/(4c), dual step c/2 (tau sigma |K|^2 <= 1)
   int threads = 2;
 };
