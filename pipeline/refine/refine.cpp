@@ -113,7 +113,7 @@ double bestScale(const Grid& g, const std::vector<Channel>& channels) {
       return t;
     });
   }
-  return den > 0 ? num / den : 1.0;
+  return den > 0 ? num / den : 0.0;
 }
 
 // Chambolle-Pock on min_R sum a R^2 - 2 b R + l1 |grad R|_1, R in [0, 1]:
