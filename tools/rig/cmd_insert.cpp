@@ -66,7 +66,11 @@ int runInsert(int argc, char** argv) {
     sphere.centre = centre;
     sphere.radius = radius;
     sphere.material = kind;
-    sphere.illumination = light.illuminationMap(centre, kMapSize);
+    // Splats: a mirror shows nearby surfaces magnified, where plain nearest lights leave the
+    // background showing through; the cost (a few tens of ms) does not matter here.
+    rig::envlight::MapOptions mapOptions;
+    mapOptions.splat = true;
+    sphere.illumination = light.illuminationMap(centre, kMapSize, mapOptions);
     spheres.push_back(std::move(sphere));
   };
   if (material != "diffuse") add(at, rig::insert::Material::Mirror);
