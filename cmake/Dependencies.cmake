@@ -42,3 +42,6 @@ endif()
 
 find_package(nlohmann_json 3.10 QUIET)
 rig_require(nlohmann_json_FOUND "nlohmann JSON" nlohmann-json3-dev)
+
+pkg_check_modules(LIBCRYPTO QUIET IMPORTED_TARGET libcrypto)
+rig_require(LIBCRYPTO_FOUND "OpenSSL libcrypto (SHA-256 checksums)" libssl-dev)

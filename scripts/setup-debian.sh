@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config ninja-build git clang-format
   libopencv-dev libeigen3-dev libopenexr-dev
   libusb-1.0-0-dev libv4l-dev libgpiod-dev libavcodec-dev libavutil-dev libswscale-dev
-  libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libssl-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

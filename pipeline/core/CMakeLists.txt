@@ -1,6 +1,7 @@
 # rig_core: spherical geometry, colour, image and point-cloud I/O shared by every stage.
 add_library(rig_core
   atomic_file.cpp
+  checksum.cpp
   color.cpp
   equirect.cpp
   image_io.cpp
@@ -11,5 +12,5 @@ add_library(rig_core
   stereo_geometry.cpp
 )
 target_link_libraries(rig_core PUBLIC
-  opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen OpenEXR::OpenEXR)
+  opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen OpenEXR::OpenEXR PkgConfig::LIBCRYPTO)
 target_include_directories(rig_core PUBLIC ${OpenCV_INCLUDE_DIRS})
