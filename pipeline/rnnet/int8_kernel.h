@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/rnnet/fixed_point.h"
+
 namespace rig::rnnet {
 
 // Weights of one convolution, rearranged by a kernel's pack(): the logical matrix is
@@ -39,6 +41,10 @@ RequantTable makeRequantTable(const std::vector<int32_t>& bias,
 // starting at a pixel boundary: the reference every vector version must equal.
 void requantizeReference(const int32_t* acc, size_t count, const RequantTable& table, uint8_t* out);
 
+// out[i] = fixed::quantizedAdd(a[i], b[i], p): the reference for the vector versions.
+void addReference(const uint8_t* a, const uint8_t* b, size_t count, const fixed::AddParams& p,
+                  uint8_t* out);
+
 struct Int8Kernel {
   const char* name;
   int depthAlign;
@@ -51,6 +57,9 @@ struct Int8Kernel {
                       int kRows, int run, const PackedWeights& w, int32_t* acc);
   // Requantization of accumulator rows, bit-exact with requantizeReference.
   void (*requantize)(const int32_t* acc, size_t count, const RequantTable& table, uint8_t* out);
+  // Element-wise quantized add, bit-exact with addReference.
+  void (*add)(const uint8_t* a, const uint8_t* b, size_t count, const fixed::AddParams& p,
+              uint8_t* out);
 };
 
 enum class KernelChoice { Auto, Scalar, Avx2, Avx512Vnni, Neon, NeonDot };

@@ -90,7 +90,7 @@ void gemmAvx2(const uint8_t* a, int rows, const PackedWeights& w, int32_t* acc) 
 }  // namespace
 
 const Int8Kernel* avx2Kernel() {
-  static const Int8Kernel kernel = {"avx2", 2, packAvx2, gemmAvx2, nullptr, requantizeReference};
+  static const Int8Kernel kernel = {"avx2", 2, packAvx2, gemmAvx2, nullptr, requantizeReference, addReference};
   return &kernel;
 }
 

@@ -256,11 +256,40 @@ void requantizeAvx512(const int32_t* acc, size_t count, const RequantTable& t, u
   }
 }
 
+// fixed::multiplyByQuantizedMultiplier with one multiplier and shift for all lanes.
+inline __m512i multiplyByQuantizedMultiplier(__m512i x, fixed::QuantizedMultiplier m) {
+  const int left = m.shift > 0 ? m.shift : 0, right = m.shift > 0 ? 0 : -m.shift;
+  x = saturatingLeftShift(x, _mm512_set1_epi32(left));
+  x = doublingHighMul(x, _mm512_set1_epi32(m.multiplier));
+  return roundingDivideByPot(x, _mm512_set1_epi32(right));
+}
+
+void addAvx512(const uint8_t* a, const uint8_t* b, size_t count, const fixed::AddParams& p,
+               uint8_t* out) {
+  const __m512i zp1 = _mm512_set1_epi32(p.zeroPoint1), zp2 = _mm512_set1_epi32(p.zeroPoint2);
+  const __m512i outZp = _mm512_set1_epi32(p.outZeroPoint);
+  const __m512i lo = _mm512_set1_epi32(p.lo), hi = _mm512_set1_epi32(255);
+  for (size_t i = 0; i < count; i += kLanes) {
+    const size_t left = count - i;
+    const __mmask16 mask = left >= kLanes ? 0xFFFF : static_cast<__mmask16>((1u << left) - 1);
+    const __m512i va = _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(mask, a + i));
+    const __m512i vb = _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(mask, b + i));
+    const __m512i s1 = multiplyByQuantizedMultiplier(
+        _mm512_slli_epi32(_mm512_sub_epi32(va, zp1), fixed::kAddLeftShift), p.input1);
+    const __m512i s2 = multiplyByQuantizedMultiplier(
+        _mm512_slli_epi32(_mm512_sub_epi32(vb, zp2), fixed::kAddLeftShift), p.input2);
+    __m512i sum =
+        _mm512_add_epi32(multiplyByQuantizedMultiplier(_mm512_add_epi32(s1, s2), p.output), outZp);
+    sum = _mm512_min_epi32(_mm512_max_epi32(sum, lo), hi);
+    _mm_mask_storeu_epi8(out + i, mask, _mm512_cvtepi32_epi8(sum));
+  }
+}
+
 }  // namespace
 
 const Int8Kernel* avx512VnniKernel() {
-  static const Int8Kernel kernel = {"avx512vnni",    4, packVnni, gemmVnni, gemmPatchesVnni,
-                                    requantizeAvx512};
+  static const Int8Kernel kernel = {"avx512vnni",     4,        packVnni, gemmVnni, gemmPatchesVnni,
+                                    requantizeAvx512, addAvx512};
   return &kernel;
 }
 

@@ -58,9 +58,14 @@ void requantizeReference(const int32_t* acc, size_t count, const RequantTable& t
   }
 }
 
+void addReference(const uint8_t* a, const uint8_t* b, size_t count, const fixed::AddParams& p,
+                  uint8_t* out) {
+  for (size_t i = 0; i < count; ++i) out[i] = fixed::quantizedAdd(a[i], b[i], p);
+}
+
 const Int8Kernel& scalarKernel() {
-  static const Int8Kernel kernel = {"scalar",   1,       packScalar,
-                                    gemmScalar, nullptr, requantizeReference};
+  static const Int8Kernel kernel = {
+      "scalar", 1, packScalar, gemmScalar, nullptr, requantizeReference, addReference};
   return kernel;
 }
 

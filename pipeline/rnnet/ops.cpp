@@ -240,7 +240,8 @@ Tensor upsampleGeneric(const Tensor& in, const Node& n, ThreadPool& pool) {
   return out;
 }
 
-Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool) {
+Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool,
+           const Int8Kernel* kernel) {
   if (a.height != b.height || a.width != b.width || a.channels != b.channels)
     throw Error("rnnet add: input sizes differ (" + std::to_string(a.height) + "x" +
                 std::to_string(a.width) + " vs " + std::to_string(b.height) + "x" +
@@ -252,6 +253,16 @@ Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool) {
     Tensor out = Tensor::makeQuantized(a.height, a.width, a.channels, n.outQ);
     const fixed::AddParams p = fixed::makeAddParams(
         a.q.scale, a.q.zeroPoint, b.q.scale, b.q.zeroPoint, n.outQ.scale, n.outQ.zeroPoint, n.relu);
+    if (kernel && kernel->add != addReference) {  // a vector version of quantizedAdd
+      pool.parallelFor(
+          rows,
+          [&](int y0, int y1) {
+            kernel->add(a.u8.data() + y0 * rowElements, b.u8.data() + y0 * rowElements,
+                        (y1 - y0) * rowElements, p, out.u8.data() + y0 * rowElements);
+          },
+          static_cast<double>(rowElements));
+      return out;
+    }
     // quantizedAdd splits into per-input terms (functions of one byte each) and one final
     // rescale of their sum, so two 256-entry tables of the terms give the same result; for big
     // tensors a 256 x 256 table of the whole function is faster still. All three are exact.

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "pipeline/rnnet/graph.h"
+#include "pipeline/rnnet/int8_kernel.h"
 #include "pipeline/rnnet/tensor.h"
 #include "pipeline/rnnet/thread_pool.h"
 
@@ -20,7 +21,9 @@ Tensor avgPool(const Tensor& in, const Node& n);                    // float
 Tensor upsample(const Tensor& in, const Node& n, ThreadPool& pool);
 // The generic uint8 upsampling (any factor), the reference of the specialised x2 path.
 Tensor upsampleGeneric(const Tensor& in, const Node& n, ThreadPool& pool);
-Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool);  // float or uint8
+// Float or uint8; uint8 uses kernel->add when given (bit-exact with the table/scalar paths).
+Tensor add(const Tensor& a, const Tensor& b, const Node& n, ThreadPool& pool,
+           const Int8Kernel* kernel = nullptr);
 Tensor sigmoid(const Tensor& in, ThreadPool& pool);
 Tensor normalizeFacing(const Tensor& in, const Node& n, ThreadPool& pool);
 Tensor quantize(const Tensor& in, const Node& n, ThreadPool& pool);

@@ -2,8 +2,8 @@
 // the raw matrix products and whole int8 convolutions (padding, strides, requantization).
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
@@ -37,7 +37,8 @@ std::vector<int32_t> runGemm(const Int8Kernel& kernel, const std::vector<int8_t>
   EXPECT_GE(packed.paddedDepth, depth);
   std::vector<uint8_t> padded(static_cast<size_t>(rows) * packed.paddedDepth, 0);
   for (int r = 0; r < rows; ++r)
-    std::copy(a.begin() + static_cast<long>(r) * depth, a.begin() + static_cast<long>(r + 1) * depth,
+    std::copy(a.begin() + static_cast<long>(r) * depth,
+              a.begin() + static_cast<long>(r + 1) * depth,
               padded.begin() + static_cast<long>(r) * packed.paddedDepth);
   std::vector<int32_t> acc(static_cast<size_t>(rows) * cout, -1);
   kernel.gemm(padded.data(), rows, packed, acc.data());
@@ -80,15 +81,16 @@ TEST(RnnetKernels, ScalarGemmMatchesDirectSum) {
 
 TEST(RnnetKernels, SimdGemmsAreBitExactOnOddShapes) {
   std::mt19937 rng(2);
-  const int shapes[][3] = {{1, 1, 1},   {1, 3, 4},   {2, 5, 7},    {7, 16, 9},  {13, 17, 36},
-                           {12, 8, 196}, {6, 32, 72}, {25, 33, 147}, {31, 3, 288}, {64, 64, 576},
-                           {5, 48, 15},  {19, 100, 45}};
+  const int shapes[][3] = {{1, 1, 1},    {1, 3, 4},     {2, 5, 7},   {7, 16, 9},
+                           {13, 17, 36}, {12, 8, 196},  {6, 32, 72}, {25, 33, 147},
+                           {31, 3, 288}, {64, 64, 576}, {5, 48, 15}, {19, 100, 45}};
   for (const Int8Kernel* kernel : availableKernels()) {
     for (const auto& s : shapes) {
       const int rows = s[0], cout = s[1], depth = s[2];
       const auto a = randomBytes(static_cast<size_t>(rows) * depth, rng);
       const auto w = randomWeights(static_cast<size_t>(cout) * depth, rng);
-      EXPECT_EQ(runGemm(*kernel, w, cout, depth, a, rows), runGemm(scalarKernel(), w, cout, depth, a, rows))
+      EXPECT_EQ(runGemm(*kernel, w, cout, depth, a, rows),
+                runGemm(scalarKernel(), w, cout, depth, a, rows))
           << kernel->name << " rows " << rows << " cout " << cout << " depth " << depth;
     }
   }
@@ -100,7 +102,8 @@ TEST(RnnetKernels, SimdGemmsAreBitExactAtExtremeValues) {
     const std::vector<uint8_t> a(static_cast<size_t>(rows) * depth, 255);
     std::vector<int8_t> w(static_cast<size_t>(cout) * depth, 127);
     for (size_t i = 0; i < w.size(); i += 3) w[i] = -127;
-    EXPECT_EQ(runGemm(*kernel, w, cout, depth, a, rows), runGemm(scalarKernel(), w, cout, depth, a, rows))
+    EXPECT_EQ(runGemm(*kernel, w, cout, depth, a, rows),
+              runGemm(scalarKernel(), w, cout, depth, a, rows))
         << kernel->name;
   }
 }
@@ -110,7 +113,8 @@ TEST(RnnetKernels, VectorRequantizationIsBitExact) {
   std::uniform_int_distribution<int32_t> anyValue(std::numeric_limits<int32_t>::min() / 2,
                                                   std::numeric_limits<int32_t>::max() / 2);
   std::uniform_int_distribution<int32_t> smallValue(-300000, 300000);
-  std::uniform_real_distribution<double> exponent(-20, 3);  // multipliers 1e-6 .. 8 (left shifts too)
+  std::uniform_real_distribution<double> exponent(-20,
+                                                  3);  // multipliers 1e-6 .. 8 (left shifts too)
   for (int cout : {1, 3, 8, 16, 17, 24, 32, 64}) {
     std::vector<int32_t> bias, multiplier, shift;
     for (int c = 0; c < cout; ++c) {
@@ -123,7 +127,8 @@ TEST(RnnetKernels, VectorRequantizationIsBitExact) {
       const RequantTable table = makeRequantTable(bias, multiplier, shift, 77, lo);
       for (int pixels : {1, 2, 5, 33}) {
         std::vector<int32_t> acc(static_cast<size_t>(pixels) * cout);
-        for (size_t i = 0; i < acc.size(); ++i) acc[i] = (i % 3 == 0) ? anyValue(rng) : smallValue(rng);
+        for (size_t i = 0; i < acc.size(); ++i)
+          acc[i] = (i % 3 == 0) ? anyValue(rng) : smallValue(rng);
         acc[0] = std::numeric_limits<int32_t>::max() / 2;
         std::vector<uint8_t> expected(acc.size()), got(acc.size(), 1);
         requantizeReference(acc.data(), acc.size(), table, expected.data());
@@ -137,7 +142,29 @@ TEST(RnnetKernels, VectorRequantizationIsBitExact) {
   }
 }
 
-Node randomConv(int k, int stride, int cin, int cout, bool relu, bool floatOutput, std::mt19937& rng) {
+TEST(RnnetKernels, VectorAddIsBitExact) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> scale(0.001, 0.2);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (int trial = 0; trial < 40; ++trial) {
+    const fixed::AddParams p = fixed::makeAddParams(scale(rng), byte(rng), scale(rng), byte(rng),
+                                                    scale(rng), byte(rng), trial % 2 == 0);
+    const size_t count = 1 + static_cast<size_t>(trial) * 37;
+    std::vector<uint8_t> a(count), b(count), expected(count), got(count);
+    for (size_t i = 0; i < count; ++i) {
+      a[i] = static_cast<uint8_t>(byte(rng));
+      b[i] = static_cast<uint8_t>(byte(rng));
+    }
+    addReference(a.data(), b.data(), count, p, expected.data());
+    for (const Int8Kernel* kernel : availableKernels()) {
+      kernel->add(a.data(), b.data(), count, p, got.data());
+      EXPECT_EQ(got, expected) << kernel->name << " trial " << trial;
+    }
+  }
+}
+
+Node randomConv(int k, int stride, int cin, int cout, bool relu, bool floatOutput,
+                std::mt19937& rng) {
   Node n;
   n.op = OpType::Conv;
   n.k = k;
@@ -165,16 +192,25 @@ TEST(RnnetKernels, Int8ConvolutionsAreBitExactAcrossKernelsAndThreads) {
     int k, stride, cin, cout, h, w;
     bool relu, floatOutput;
   };
-  const Case cases[] = {{1, 1, 3, 5, 4, 8, false, false},   {3, 1, 5, 7, 6, 10, true, false},
-                        {3, 2, 8, 16, 9, 12, true, false},  {7, 2, 4, 8, 16, 32, true, false},
-                        {1, 2, 13, 17, 7, 14, false, false}, {3, 1, 16, 3, 8, 16, false, true},
-                        {3, 1, 1, 1, 1, 2, false, false},   {7, 2, 3, 33, 5, 6, true, false},
-                        {3, 2, 31, 19, 11, 22, true, false}, {5, 1, 9, 24, 3, 5, false, false},
+  const Case cases[] = {{1, 1, 3, 5, 4, 8, false, false},
+                        {3, 1, 5, 7, 6, 10, true, false},
+                        {3, 2, 8, 16, 9, 12, true, false},
+                        {7, 2, 4, 8, 16, 32, true, false},
+                        {1, 2, 13, 17, 7, 14, false, false},
+                        {3, 1, 16, 3, 8, 16, false, true},
+                        {3, 1, 1, 1, 1, 2, false, false},
+                        {7, 2, 3, 33, 5, 6, true, false},
+                        {3, 2, 31, 19, 11, 22, true, false},
+                        {5, 1, 9, 24, 3, 5, false, false},
                         // channel counts whose patch rows suit the in-place (no im2col) kernels
-                        {3, 1, 8, 8, 13, 26, true, false},  {3, 1, 4, 3, 6, 12, false, true},
-                        {1, 1, 16, 32, 5, 10, false, false}, {1, 2, 32, 64, 6, 12, false, false},
-                        {3, 2, 12, 20, 9, 18, true, false}, {7, 2, 4, 32, 14, 28, true, false},
-                        {3, 1, 64, 64, 4, 8, true, false},  {3, 1, 8, 8, 1, 2, true, false}};
+                        {3, 1, 8, 8, 13, 26, true, false},
+                        {3, 1, 4, 3, 6, 12, false, true},
+                        {1, 1, 16, 32, 5, 10, false, false},
+                        {1, 2, 32, 64, 6, 12, false, false},
+                        {3, 2, 12, 20, 9, 18, true, false},
+                        {7, 2, 4, 32, 14, 28, true, false},
+                        {3, 1, 64, 64, 4, 8, true, false},
+                        {3, 1, 8, 8, 1, 2, true, false}};
   const QuantParams inQ{0.02f, 121};
   for (const Case& c : cases) {
     const Node n = randomConv(c.k, c.stride, c.cin, c.cout, c.relu, c.floatOutput, rng);
@@ -221,7 +257,8 @@ TEST(RnnetKernels, Int8ConvolutionMatchesRealArithmetic) {
                      n.qweight[((static_cast<size_t>(o) * 3 + ky) * 3 + kx) * n.cin + c];
           }
         const double real = acc * inQ.scale * n.weightScale[o];
-        const double expected = std::clamp(std::round(real / n.outQ.scale) + n.outQ.zeroPoint, 0.0, 255.0);
+        const double expected =
+            std::clamp(std::round(real / n.outQ.scale) + n.outQ.zeroPoint, 0.0, 255.0);
         ASSERT_NEAR(out.u8[(static_cast<size_t>(oy) * out.width + ox) * n.cout + o], expected, 1.0);
       }
 }
