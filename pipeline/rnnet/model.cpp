@@ -104,7 +104,7 @@ std::pair<Tensor, Tensor> Model::runTensor(const Tensor& input, const RunOptions
         out = upsample(a, n, pool);
         break;
       case OpType::Add:
-        out = add(a, value(n.inputs[1]), n, pool);
+        out = add(a, value(n.inputs[1]), n, pool, kernel);
         break;
       case OpType::Sigmoid:
         out = sigmoid(a, pool);
