@@ -15,7 +15,9 @@ extern "C" {
 #if defined(__SANITIZE_ADDRESS__) || defined(RIG_TEST_CLIP_ASAN)
 // libx265 3.5 leaks a few KiB per encoder it opens (FrameFilter::init); that is its bug, not
 // ours, and only the test clip uses the encoder.
-extern "C" const char* __lsan_default_suppressions() { return "leak:libx265.so\n"; }
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libx265.so\n";
+}
 #endif
 
 namespace rig::drivers::testing {
