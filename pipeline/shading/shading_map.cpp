@@ -39,7 +39,7 @@ void requireInputs(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
 }
 
 void requireOptions(const ShadingOptions& o) {
-  if (o.probeSpacing < 1) throw Error("shading: probe spacing must be at least 1 pixel");
+  if (o.probeSpacing < 0) throw Error("shading: probe spacing must be >= 0 pixels (0 = auto)");
   if (o.probeMapHeight < 2) throw Error("shading: probe map height must be at least 2");
   if (o.lightHeight < 1) throw Error("shading: light height must be at least 1");
   if (o.projectionHeight < 2) throw Error("shading: projection height must be at least 2");
@@ -149,7 +149,7 @@ cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
   const cv::Mat points = pointMapFromDepth(depth);
   const int w = depth.cols;
   const int h = depth.rows;
-  const int spacing = options.probeSpacing;
+  const int spacing = options.probeSpacing > 0 ? options.probeSpacing : std::max(2, h / 32);
   const int gw = (w + spacing - 1) / spacing;
   const int gh = (h + spacing - 1) / spacing;
   const cv::Size mapSize(2 * options.probeMapHeight, options.probeMapHeight);

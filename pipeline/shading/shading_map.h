@@ -14,7 +14,9 @@ namespace rig::shading {
 // image distance and by how far the pixel lies from each probe's tangent plane, and evaluates
 // the blend at its own normal. A pixel on no surrounding probe's surface gets its own map.
 struct ShadingOptions {
-  int probeSpacing = 8;          // pixels between probes along both axes
+  // Pixels between probes along both axes; 0 = height / 32 (16 at 512x1024), which keeps the
+  // probe density per solid angle, and the measured error, the same at every image size.
+  int probeSpacing = 0;
   int probeMapHeight = 64;       // each probe's map is probeMapHeight x 2 probeMapHeight
   int lightHeight = 64;          // light cloud block-averaged to this height (at most the input)
   int projectionHeight = 32;     // maps taller than this are area-averaged to it before the SH

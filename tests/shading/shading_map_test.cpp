@@ -179,7 +179,7 @@ TEST(ShadingMap, BadInputThrows) {
   EXPECT_THROW(shadingMap(scene.rgb, scene.depth, cv::Mat(16, 32, CV_32FC3)), Error);
   EXPECT_THROW(shadingMap(scene.rgb, cv::Mat(16, 32, CV_32F, cv::Scalar(1)), scene.normals), Error);
   ShadingOptions bad;
-  bad.probeSpacing = 0;
+  bad.probeSpacing = -1;
   EXPECT_THROW(shadingMap(scene.rgb, scene.depth, scene.normals, bad), Error);
 }
 

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -77,7 +78,8 @@ bool scored(const cv::Mat& depth, const cv::Mat& normals, const cv::Mat& reflect
 int main(int argc, char** argv) try {
   const Args args = parse(argc, argv);
   std::printf(
-      "| scene | fast ms | fallback px | vs exact rel L1 | exact vs GT rel L1 | fast vs GT "
+      "| scene | fast ms (wall / cpu) | fallback px | vs exact rel L1 | exact vs GT rel L1 | fast "
+      "vs GT "
       "rel L1 | fast vs GT rel L1 (s) | s |\n|---|---|---|---|---|---|---|---|\n");
   double sums[5] = {0, 0, 0, 0, 0};
   for (const std::string& dir : args.dirs) {
@@ -88,10 +90,12 @@ int main(int argc, char** argv) try {
     const cv::Mat normals = args.normals == "gt" ? rig::readExr(dir + "/normal.exr")
                                                  : rig::shading::normalsFromDepth(depth);
     rig::shading::ShadingStats stats;
+    const std::clock_t cpuStart = std::clock();
     const auto start = std::chrono::steady_clock::now();
     const cv::Mat fast = rig::shading::shadingMap(top, depth, normals, args.options, &stats);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double cpuMs = 1000.0 * static_cast<double>(std::clock() - cpuStart) / CLOCKS_PER_SEC;
 
     // Brute force at random scored pixels.
     const int exactHeight = args.exactHeight > 0 ? args.exactHeight : depth.rows;
@@ -146,8 +150,8 @@ int main(int argc, char** argv) try {
     }
     const double row[5] = {errFast / sumExact, errExactGt / sumGtSampled, err / sumGt,
                            errScaled / sumGt, s};
-    std::printf("| %s | %.0f | %d | %.4f | %.4f | %.4f | %.4f | %.3f |\n", dir.c_str(), ms,
-                stats.fallbackPixels, row[0], row[1], row[2], row[3], row[4]);
+    std::printf("| %s | %.0f / %.0f | %d | %.4f | %.4f | %.4f | %.4f | %.3f |\n", dir.c_str(), ms,
+                cpuMs, stats.fallbackPixels, row[0], row[1], row[2], row[3], row[4]);
     for (int k = 0; k < 5; ++k) sums[k] += row[k];
   }
   const double n = static_cast<double>(args.dirs.size());
