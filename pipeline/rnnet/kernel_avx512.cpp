@@ -11,6 +11,8 @@
 
 #include <cstring>
 
+#include "pipeline/rnnet/fixed_point.h"
+
 #include "pipeline/rnnet/int8_kernel.h"
 
 namespace rig::rnnet {
@@ -264,9 +266,17 @@ inline __m512i multiplyByQuantizedMultiplier(__m512i x, fixed::QuantizedMultipli
   return roundingDivideByPot(x, _mm512_set1_epi32(right));
 }
 
+// The per-input terms of quantizedAdd depend on one byte each: 256-entry tables, read with
+// gathers, leave one vector rescale per 16 elements instead of three.
 void addAvx512(const uint8_t* a, const uint8_t* b, size_t count, const fixed::AddParams& p,
                uint8_t* out) {
-  const __m512i zp1 = _mm512_set1_epi32(p.zeroPoint1), zp2 = _mm512_set1_epi32(p.zeroPoint2);
+  alignas(64) int32_t term1[256], term2[256];
+  for (int v = 0; v < 256; ++v) {
+    term1[v] = fixed::multiplyByQuantizedMultiplier(
+        (v - p.zeroPoint1) * (1 << fixed::kAddLeftShift), p.input1.multiplier, p.input1.shift);
+    term2[v] = fixed::multiplyByQuantizedMultiplier(
+        (v - p.zeroPoint2) * (1 << fixed::kAddLeftShift), p.input2.multiplier, p.input2.shift);
+  }
   const __m512i outZp = _mm512_set1_epi32(p.outZeroPoint);
   const __m512i lo = _mm512_set1_epi32(p.lo), hi = _mm512_set1_epi32(255);
   for (size_t i = 0; i < count; i += kLanes) {
@@ -274,10 +284,8 @@ void addAvx512(const uint8_t* a, const uint8_t* b, size_t count, const fixed::Ad
     const __mmask16 mask = left >= kLanes ? 0xFFFF : static_cast<__mmask16>((1u << left) - 1);
     const __m512i va = _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(mask, a + i));
     const __m512i vb = _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(mask, b + i));
-    const __m512i s1 = multiplyByQuantizedMultiplier(
-        _mm512_slli_epi32(_mm512_sub_epi32(va, zp1), fixed::kAddLeftShift), p.input1);
-    const __m512i s2 = multiplyByQuantizedMultiplier(
-        _mm512_slli_epi32(_mm512_sub_epi32(vb, zp2), fixed::kAddLeftShift), p.input2);
+    const __m512i s1 = _mm512_i32gather_epi32(va, term1, 4);
+    const __m512i s2 = _mm512_i32gather_epi32(vb, term2, 4);
     __m512i sum =
         _mm512_add_epi32(multiplyByQuantizedMultiplier(_mm512_add_epi32(s1, s2), p.output), outZp);
     sum = _mm512_min_epi32(_mm512_max_epi32(sum, lo), hi);

@@ -21,12 +21,13 @@ TensorRecycler* TensorRecycler::current() {
 
 template <typename T>
 std::vector<T> TensorRecycler::take(std::vector<std::vector<T>>& free, size_t n) {
-  // Smallest free buffer that is big enough; a bigger one is better than a fresh allocation.
-  // Shrinking a vector writes nothing, so a recycled buffer costs no pass over its memory
-  // (its old contents remain: every op overwrites all of its output).
+  // Smallest free buffer with room enough; a bigger one is better than a fresh allocation.
+  // Resizing within the capacity writes only elements beyond the old size (none when
+  // shrinking), so a recycled buffer costs no pass over its memory (its old contents remain:
+  // every op overwrites all of its output).
   auto best = free.end();
   for (auto it = free.begin(); it != free.end(); ++it)
-    if (it->size() >= n && (best == free.end() || it->size() < best->size())) best = it;
+    if (it->capacity() >= n && (best == free.end() || it->capacity() < best->capacity())) best = it;
   if (best == free.end()) return std::vector<T>(n);
   std::vector<T> v = std::move(*best);
   free.erase(best);
