@@ -315,10 +315,16 @@ int RecordingWriter::addFrame(const std::string& camera, const Frame& frame, std
         frame.encoding == FrameEncoding::Png ? FrameEncoding::Png : FrameEncoding::Jpeg;
   } else if (!frame.image.empty()) {
     recorded.encoding = encodeAs == FrameEncoding::Jpeg ? FrameEncoding::Jpeg : FrameEncoding::Png;
-    cv::Mat bgr;
-    cv::cvtColor(frame.image, bgr,
-                 frame.image.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_RGB2BGR);
-    if (!cv::imencode(extensionFor(recorded.encoding), bgr, bytes)) {
+    bool encoded = false;
+    try {
+      cv::Mat bgr;
+      cv::cvtColor(frame.image, bgr,
+                   frame.image.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_RGB2BGR);
+      encoded = cv::imencode(extensionFor(recorded.encoding), bgr, bytes);
+    } catch (const cv::Exception&) {
+      encoded = false;  // an image type the codecs do not take; reported below
+    }
+    if (!encoded) {
       error = "cannot encode frame " + std::to_string(frame.sequence) + " of camera " + camera;
       return -EINVAL;
     }

@@ -281,8 +281,12 @@ int V4l2Camera::decode(const MappedBuffer& buffer, uint32_t bytesUsed, Frame& fr
   if (mode_.encoding == FrameEncoding::Yuyv) {
     const size_t stride = bytesPerLine_ ? bytesPerLine_ : size_t(mode_.width) * 2;
     if (used < stride * size_t(mode_.height)) return -EBADMSG;
-    const cv::Mat yuyv(mode_.height, mode_.width, CV_8UC2, const_cast<uint8_t*>(data), stride);
-    cv::cvtColor(yuyv, frame.image, cv::COLOR_YUV2RGB_YUYV);
+    try {
+      const cv::Mat yuyv(mode_.height, mode_.width, CV_8UC2, const_cast<uint8_t*>(data), stride);
+      cv::cvtColor(yuyv, frame.image, cv::COLOR_YUV2RGB_YUYV);
+    } catch (const cv::Exception&) {
+      return -EBADMSG;
+    }
     return 0;
   }
   frame.encoded.assign(data, data + used);
