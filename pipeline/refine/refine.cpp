@@ -132,28 +132,49 @@ void reflectanceStep(const Grid& g, Channel& ch, double scale, const RefineOptio
   const float l1 = o.lambdaReflectance;
   for (int it = 0; it < o.tvIterations; ++it) {
     // Dual ascent on p = (px, py), projected onto |p| <= l1 per component (anisotropic TV).
+    // Interior columns in one loop without index wrapping, so it vectorises; the seam apart.
     g.rows([&](int v) {
       const size_t base = static_cast<size_t>(v) * g.w;
-      const bool lastRow = v + 1 == g.h;
+      const float* b0 = bar.data() + base;
+      float* px = ch.px.data() + base;
+      float* py = ch.py.data() + base;
+      const int last = g.w - 1;
+      for (int u = 0; u < last; ++u) {
+        px[u] = std::min(l1, std::max(-l1, px[u] + sigma * (b0[u + 1] - b0[u])));
+      }
+      px[last] = std::min(l1, std::max(-l1, px[last] + sigma * (b0[0] - b0[last])));
+      if (v + 1 == g.h) {
+        std::fill(py, py + g.w, 0.f);
+        return;
+      }
+      const float* b1 = b0 + g.w;
       for (int u = 0; u < g.w; ++u) {
-        const size_t i = base + u;
-        const size_t right = u + 1 == g.w ? base : i + 1;
-        ch.px[i] = std::clamp(ch.px[i] + sigma * (bar[right] - bar[i]), -l1, l1);
-        ch.py[i] = lastRow ? 0.f : std::clamp(ch.py[i] + sigma * (bar[i + g.w] - bar[i]), -l1, l1);
+        py[u] = std::min(l1, std::max(-l1, py[u] + sigma * (b1[u] - b0[u])));
       }
     });
     // Primal descent: prox of the per-pixel quadratic at R + tau div p, then the box; the
     // over-relaxed point for the next dual step.
     g.rows([&](int v) {
       const size_t base = static_cast<size_t>(v) * g.w;
-      for (int u = 0; u < g.w; ++u) {
-        const size_t i = base + u;
-        const size_t left = u == 0 ? base + g.w - 1 : i - 1;
-        const float divergence = ch.px[i] - ch.px[left] + ch.py[i] - (v > 0 ? ch.py[i - g.w] : 0.f);
-        const float y = ch.r[i] + tau * divergence;
-        const float next = std::clamp((2.f * tau * b[i] + y) / (2.f * tau * a[i] + 1.f), 0.f, 1.f);
-        bar[i] = 2.f * next - ch.r[i];
-        ch.r[i] = next;
+      const float* px = ch.px.data() + base;
+      const float* py = ch.py.data() + base;
+      const float* pyUp = v > 0 ? py - g.w : nullptr;
+      const float* av = a.data() + base;
+      const float* bv = b.data() + base;
+      float* r = ch.r.data() + base;
+      float* out = bar.data() + base;
+      const auto update = [&](int u, float divergence) {
+        const float y = r[u] + tau * divergence;
+        const float next =
+            std::min(1.f, std::max(0.f, (2.f * tau * bv[u] + y) / (2.f * tau * av[u] + 1.f)));
+        out[u] = 2.f * next - r[u];
+        r[u] = next;
+      };
+      update(0, px[0] - px[g.w - 1] + py[0] - (pyUp ? pyUp[0] : 0.f));
+      if (pyUp) {
+        for (int u = 1; u < g.w; ++u) update(u, px[u] - px[u - 1] + py[u] - pyUp[u]);
+      } else {
+        for (int u = 1; u < g.w; ++u) update(u, px[u] - px[u - 1] + py[u]);
       }
     });
   }
@@ -171,18 +192,22 @@ void shadingStep(const Grid& g, Channel& ch, double scale, const RefineOptions& 
     d[i] = wt * s * s * ch.r[i] * ch.r[i] + o.pull;
     rhs[i] = wt * s * ch.r[i] * ch.image[i] + o.pull * ch.s0[i];
   }
-  const auto apply = [&](const Plane& x, Plane& out) {
+  const auto apply = [&](const Plane& xPlane, Plane& outPlane) {
     g.rows([&](int v) {
       const size_t base = static_cast<size_t>(v) * g.w;
-      for (int u = 0; u < g.w; ++u) {
-        const size_t i = base + u;
-        const size_t left = u == 0 ? base + g.w - 1 : i - 1;
-        const size_t right = u + 1 == g.w ? base : i + 1;
-        float laplacian = 2.f * x[i] - x[left] - x[right];
-        if (v > 0) laplacian += x[i] - x[i - g.w];
-        if (v + 1 < g.h) laplacian += x[i] - x[i + g.w];
-        out[i] = d[i] * x[i] + l2 * laplacian;
-      }
+      const float* x = xPlane.data() + base;
+      const float* up = v > 0 ? x - g.w : x;  // Neumann: a missing row is a copy of this one
+      const float* down = v + 1 < g.h ? x + g.w : x;
+      const float* dv = d.data() + base;
+      float* out = outPlane.data() + base;
+      const int last = g.w - 1;
+      const auto at = [&](int u, float left, float right) {
+        const float laplacian = 4.f * x[u] - left - right - up[u] - down[u];
+        out[u] = dv[u] * x[u] + l2 * laplacian;
+      };
+      at(0, x[last], x[1]);
+      for (int u = 1; u < last; ++u) at(u, x[u - 1], x[u + 1]);
+      at(last, x[last - 1], x[0]);
     });
   };
   const auto dot = [&](const Plane& x, const Plane& y) {
@@ -237,6 +262,7 @@ void requireInputs(const cv::Mat& image, const cv::Mat& r0, const cv::Mat& s0) {
     }
   };
   check(image, "image");
+  if (image.cols < 2 || image.rows < 2) throw Error("refinement: the image must be at least 2x2");
   check(r0, "initial reflectance");
   check(s0, "initial shading");
 }
