@@ -238,15 +238,23 @@ void shadingStep(const Grid& g, Channel& ch, double scale, const RefineOptions& 
     const double pap = dot(p, ap);
     if (!(pap > 0)) break;
     const float alpha = static_cast<float>(rz / pap);
-    for (size_t i = 0; i < n; ++i) {
-      ch.s[i] += alpha * p[i];
-      r[i] -= alpha * ap[i];
-      z[i] = inverseDiagonal[i] * r[i];
-    }
-    const double rzNext = dot(r, z);
+    // The three updates and the next r.z in one pass over memory.
+    const double rzNext = g.sum([&](int v) {
+      double t = 0;
+      for (size_t i = static_cast<size_t>(v) * g.w, e = i + g.w; i < e; ++i) {
+        ch.s[i] += alpha * p[i];
+        r[i] -= alpha * ap[i];
+        z[i] = inverseDiagonal[i] * r[i];
+        t += static_cast<double>(r[i]) * z[i];
+      }
+      return t;
+    });
     const float beta = static_cast<float>(rzNext / rz);
     rz = rzNext;
-    for (size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+    g.rows([&](int v) {
+      for (size_t i = static_cast<size_t>(v) * g.w, e = i + g.w; i < e; ++i)
+        p[i] = z[i] + beta * p[i];
+    });
   }
 }
 

@@ -89,8 +89,9 @@ void BM_ExactShadingPerPixel(benchmark::State& state) {
         cv::Size(2 * h, h));
     benchmark::DoNotOptimize(s);
   }
+  // Seconds per pixel (a rate of iterations, inverted) times the pixel count.
   state.counters["full_map_s"] = benchmark::Counter(
-      static_cast<double>(c.depth.total()) * static_cast<double>(state.iterations()),
+      static_cast<double>(state.iterations()) / static_cast<double>(c.depth.total()),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ExactShadingPerPixel)->Arg(32)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime();
