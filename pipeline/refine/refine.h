@@ -22,7 +22,7 @@ struct RefineOptions {
   float lambdaReflectance = 0.1f;  // lambda1
   float lambdaShading = 10.f;      // lambda2
   float pull = 0.5f;  // mu: measured best of 0.1-2 on rig synth rooms (pipeline/refine/README.md)
-  int outerIterations = 4;
+  int outerIterations = 3;
   int tvIterations = 40;  // Chambolle-Pock steps per outer iteration
   int cgIterations = 25;  // conjugate-gradient steps per outer iteration and channel
   // Pixels brighter (max channel) than brightClip x the median are light sources or highlights,
