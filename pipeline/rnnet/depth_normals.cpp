@@ -20,15 +20,17 @@ std::vector<Vec> viewingDirections(int h, int w) {
     const double phi = (y + 0.5) * (M_PI / h) - M_PI / 2;
     for (int x = 0; x < w; ++x) {
       const double lambda = (x + 0.5) * (2 * M_PI / w) - M_PI;
-      dirs[static_cast<size_t>(y) * w + x] =
-          Vec(static_cast<float>(std::cos(phi) * std::sin(lambda)), static_cast<float>(std::sin(phi)),
-              static_cast<float>(std::cos(phi) * std::cos(lambda)));
+      dirs[static_cast<size_t>(y) * w + x] = Vec(
+          static_cast<float>(std::cos(phi) * std::sin(lambda)), static_cast<float>(std::sin(phi)),
+          static_cast<float>(std::cos(phi) * std::cos(lambda)));
     }
   }
   return dirs;
 }
 
-bool usable(float d) { return std::isfinite(d) && d > 0; }
+bool usable(float d) {
+  return std::isfinite(d) && d > 0;
+}
 
 // The difference along one axis: towards the next neighbour when it is usable and its depth is
 // not farther from the centre's than the previous one's (ties go to the next, as in Python).
@@ -64,14 +66,16 @@ cv::Mat depthNormals(const cv::Mat& depth) {
       const Vec& p = points.at<Vec>(y, x);
       const int xl = (x + w - 1) % w, xr = (x + 1) % w;
       Vec du, dv;
-      if (!difference(p, d, points.at<Vec>(y, xl), clean.at<float>(y, xl), clean.at<float>(y, xl) > 0,
-                      points.at<Vec>(y, xr), clean.at<float>(y, xr), clean.at<float>(y, xr) > 0, du))
+      if (!difference(p, d, points.at<Vec>(y, xl), clean.at<float>(y, xl),
+                      clean.at<float>(y, xl) > 0, points.at<Vec>(y, xr), clean.at<float>(y, xr),
+                      clean.at<float>(y, xr) > 0, du))
         continue;
       const bool upOk = y > 0 && clean.at<float>(y - 1, x) > 0;
       const bool downOk = y + 1 < h && clean.at<float>(y + 1, x) > 0;
       const Vec zero(0, 0, 0);
-      if (!difference(p, d, upOk ? points.at<Vec>(y - 1, x) : zero, upOk ? clean.at<float>(y - 1, x) : 0.f,
-                      upOk, downOk ? points.at<Vec>(y + 1, x) : zero,
+      if (!difference(p, d, upOk ? points.at<Vec>(y - 1, x) : zero,
+                      upOk ? clean.at<float>(y - 1, x) : 0.f, upOk,
+                      downOk ? points.at<Vec>(y + 1, x) : zero,
                       downOk ? clean.at<float>(y + 1, x) : 0.f, downOk, dv))
         continue;
       Vec n = du.cross(dv);

@@ -51,8 +51,7 @@ inline int32_t multiplyByQuantizedMultiplier(int32_t x, int32_t multiplier, int 
   const int leftShift = shift > 0 ? shift : 0;
   const int rightShift = shift > 0 ? 0 : -shift;
   return roundingDivideByPOT(
-      saturatingRoundingDoublingHighMul(saturatingLeftShift(x, leftShift), multiplier),
-      rightShift);
+      saturatingRoundingDoublingHighMul(saturatingLeftShift(x, leftShift), multiplier), rightShift);
 }
 
 // A positive real multiplier as multiplier * 2^(shift - 31) (TFLite's QuantizeMultiplier):
@@ -129,7 +128,7 @@ inline uint8_t quantizeValue(float x, float scale, int32_t zeroPoint) {
   double scaled = static_cast<double>(x) / scale;
   scaled = std::isnan(scaled) ? 0.0 : std::clamp(scaled, -1e6, 1e6);
   auto q = static_cast<int32_t>(scaled);  // towards zero
-  const double fraction = scaled - q;      // exact for |scaled| <= 1e6
+  const double fraction = scaled - q;     // exact for |scaled| <= 1e6
   q += fraction >= 0.5 ? 1 : fraction <= -0.5 ? -1 : 0;
   return static_cast<uint8_t>(std::clamp<int32_t>(q + zeroPoint, 0, 255));
 }

@@ -11,15 +11,24 @@ namespace rig::rnnet {
 
 const char* opName(OpType op) {
   switch (op) {
-    case OpType::InputNorm: return "input_norm";
-    case OpType::Conv: return "conv";
-    case OpType::MaxPool: return "maxpool";
-    case OpType::AvgPool: return "avgpool";
-    case OpType::Upsample: return "upsample";
-    case OpType::Add: return "add";
-    case OpType::Sigmoid: return "sigmoid";
-    case OpType::NormalizeFacing: return "normalize_facing";
-    case OpType::Quantize: return "quantize";
+    case OpType::InputNorm:
+      return "input_norm";
+    case OpType::Conv:
+      return "conv";
+    case OpType::MaxPool:
+      return "maxpool";
+    case OpType::AvgPool:
+      return "avgpool";
+    case OpType::Upsample:
+      return "upsample";
+    case OpType::Add:
+      return "add";
+    case OpType::Sigmoid:
+      return "sigmoid";
+    case OpType::NormalizeFacing:
+      return "normalize_facing";
+    case OpType::Quantize:
+      return "quantize";
   }
   return "?";
 }
@@ -41,8 +50,8 @@ void reduce(ValueInfo& v) {
 
 std::vector<ValueInfo> validateGraph(const Graph& graph, const std::string& what) {
   auto fail = [&](size_t index, const std::string& message) {
-    throw Error(what + ": node " + std::to_string(index) + " (" +
-                opName(graph.nodes[index].op) + "): " + message);
+    throw Error(what + ": node " + std::to_string(index) + " (" + opName(graph.nodes[index].op) +
+                "): " + message);
   };
   if (graph.numValues <= 0 || graph.numValues > 1000000)
     throw Error(what + ": bad value count " + std::to_string(graph.numValues));
@@ -70,8 +79,7 @@ std::vector<ValueInfo> validateGraph(const Graph& graph, const std::string& what
           fail(i, "scale/shift must have one value per channel");
         break;
       case OpType::Conv: {
-        if (n.k < 1 || n.k > 15 || n.k % 2 == 0 || n.pad != n.k / 2 || n.stride < 1 ||
-            n.stride > 4)
+        if (n.k < 1 || n.k > 15 || n.k % 2 == 0 || n.pad != n.k / 2 || n.stride < 1 || n.stride > 4)
           fail(i, "unsupported kernel/stride/padding");
         if (n.cin != in.channels)
           fail(i, "cin " + std::to_string(n.cin) + " but the input has " +
@@ -85,8 +93,8 @@ std::vector<ValueInfo> validateGraph(const Graph& graph, const std::string& what
             fail(i, "int8 weight, bias or scale size mismatch");
           for (float s : n.weightScale)
             if (!(s > 0) || !std::isfinite(s)) fail(i, "weight scales must be positive");
-          if (!n.floatOutput && (!(n.outQ.scale > 0) || n.outQ.zeroPoint < 0 ||
-                                 n.outQ.zeroPoint > 255))
+          if (!n.floatOutput &&
+              (!(n.outQ.scale > 0) || n.outQ.zeroPoint < 0 || n.outQ.zeroPoint > 255))
             fail(i, "bad output quantization");
         } else if (n.weight.size() != weights || n.bias.size() != static_cast<size_t>(n.cout)) {
           fail(i, "weight or bias size mismatch");
@@ -98,8 +106,7 @@ std::vector<ValueInfo> validateGraph(const Graph& graph, const std::string& what
         break;
       }
       case OpType::MaxPool:
-        if (n.k < 1 || n.k > 15 || n.k % 2 == 0 || n.pad != n.k / 2 || n.stride < 1 ||
-            n.stride > 4)
+        if (n.k < 1 || n.k > 15 || n.k % 2 == 0 || n.pad != n.k / 2 || n.stride < 1 || n.stride > 4)
           fail(i, "unsupported kernel/stride/padding");
         out.den *= n.stride;
         break;

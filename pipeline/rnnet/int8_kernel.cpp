@@ -13,12 +13,20 @@
 namespace rig::rnnet {
 
 #if !defined(RIG_RNNET_HAVE_X86_KERNELS)
-const Int8Kernel* avx2Kernel() { return nullptr; }
-const Int8Kernel* avx512VnniKernel() { return nullptr; }
+const Int8Kernel* avx2Kernel() {
+  return nullptr;
+}
+const Int8Kernel* avx512VnniKernel() {
+  return nullptr;
+}
 #endif
 #if !defined(__aarch64__)
-const Int8Kernel* neonKernel() { return nullptr; }
-const Int8Kernel* neonDotKernel() { return nullptr; }
+const Int8Kernel* neonKernel() {
+  return nullptr;
+}
+const Int8Kernel* neonDotKernel() {
+  return nullptr;
+}
 #endif
 
 namespace {
@@ -62,15 +70,21 @@ KernelChoice parseKernelChoice(const std::string& name) {
 const Int8Kernel* findKernel(KernelChoice choice) {
   if (!cpuHas(choice)) return nullptr;
   switch (choice) {
-    case KernelChoice::Scalar: return &scalarKernel();
-    case KernelChoice::Avx2: return avx2Kernel();
-    case KernelChoice::Avx512Vnni: return avx512VnniKernel();
-    case KernelChoice::Neon: return neonKernel();
-    case KernelChoice::NeonDot: return neonDotKernel();
-    case KernelChoice::Auto: break;
+    case KernelChoice::Scalar:
+      return &scalarKernel();
+    case KernelChoice::Avx2:
+      return avx2Kernel();
+    case KernelChoice::Avx512Vnni:
+      return avx512VnniKernel();
+    case KernelChoice::Neon:
+      return neonKernel();
+    case KernelChoice::NeonDot:
+      return neonDotKernel();
+    case KernelChoice::Auto:
+      break;
   }
-  for (KernelChoice best : {KernelChoice::Avx512Vnni, KernelChoice::NeonDot, KernelChoice::Avx2,
-                            KernelChoice::Neon})
+  for (KernelChoice best :
+       {KernelChoice::Avx512Vnni, KernelChoice::NeonDot, KernelChoice::Avx2, KernelChoice::Neon})
     if (const Int8Kernel* k = findKernel(best)) return k;
   return &scalarKernel();
 }
@@ -83,8 +97,8 @@ const Int8Kernel& selectKernel(KernelChoice choice) {
 
 std::vector<const Int8Kernel*> availableKernels() {
   std::vector<const Int8Kernel*> kernels = {&scalarKernel()};
-  for (KernelChoice c : {KernelChoice::Avx2, KernelChoice::Avx512Vnni, KernelChoice::Neon,
-                         KernelChoice::NeonDot})
+  for (KernelChoice c :
+       {KernelChoice::Avx2, KernelChoice::Avx512Vnni, KernelChoice::Neon, KernelChoice::NeonDot})
     if (const Int8Kernel* k = findKernel(c)) kernels.push_back(k);
   return kernels;
 }

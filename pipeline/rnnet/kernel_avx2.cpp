@@ -27,7 +27,8 @@ void packAvx2(const int8_t* w, int cout, int depth, PackedWeights& out) {
   for (int o = 0; o < cout; ++o)
     for (int k = 0; k < depth; ++k) {
       const int8_t v = w[static_cast<size_t>(o) * depth + k];
-      out.wide[((static_cast<size_t>(o / kLanes) * pairs + k / 2) * kLanes + o % kLanes) * 2 + k % 2] = v;
+      out.wide[((static_cast<size_t>(o / kLanes) * pairs + k / 2) * kLanes + o % kLanes) * 2 +
+               k % 2] = v;
       out.rowSum[o] += v;
     }
 }
@@ -42,7 +43,8 @@ inline void tile(const int16_t* a, const PackedWeights& w, int block0, int32_t* 
   for (int p = 0; p < pairs; ++p) {
     __m256i wv[Blocks];
     for (int b = 0; b < Blocks; ++b)
-      wv[b] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(base + (static_cast<size_t>(b) * pairs + p) * 16));
+      wv[b] = _mm256_loadu_si256(
+          reinterpret_cast<const __m256i*>(base + (static_cast<size_t>(b) * pairs + p) * 16));
     for (int r = 0; r < Rows; ++r) {
       int32_t pair;
       std::memcpy(&pair, a + static_cast<size_t>(r) * w.paddedDepth + 2 * p, 4);
@@ -82,15 +84,18 @@ void gemmAvx2(const uint8_t* a, int rows, const PackedWeights& w, int32_t* acc) 
   constexpr int kRows = 4;
   int r = 0;
   for (; r + kRows <= rows; r += kRows)
-    rowTile<kRows>(wideA.data() + static_cast<size_t>(r) * w.paddedDepth, w, acc + static_cast<size_t>(r) * w.cout);
+    rowTile<kRows>(wideA.data() + static_cast<size_t>(r) * w.paddedDepth, w,
+                   acc + static_cast<size_t>(r) * w.cout);
   for (; r < rows; ++r)
-    rowTile<1>(wideA.data() + static_cast<size_t>(r) * w.paddedDepth, w, acc + static_cast<size_t>(r) * w.cout);
+    rowTile<1>(wideA.data() + static_cast<size_t>(r) * w.paddedDepth, w,
+               acc + static_cast<size_t>(r) * w.cout);
 }
 
 }  // namespace
 
 const Int8Kernel* avx2Kernel() {
-  static const Int8Kernel kernel = {"avx2", 2, packAvx2, gemmAvx2, nullptr, requantizeReference, addReference};
+  static const Int8Kernel kernel = {
+      "avx2", 2, packAvx2, gemmAvx2, nullptr, requantizeReference, addReference};
   return &kernel;
 }
 

@@ -64,7 +64,8 @@ void gemmNeon(const uint8_t* a, int rows, const PackedWeights& w, int32_t* acc) 
 }  // namespace
 
 const Int8Kernel* neonKernel() {
-  static const Int8Kernel kernel = {"neon", kAlign, packNeon, gemmNeon, nullptr, requantizeReference, addReference};
+  static const Int8Kernel kernel = {
+      "neon", kAlign, packNeon, gemmNeon, nullptr, requantizeReference, addReference};
   return &kernel;
 }
 

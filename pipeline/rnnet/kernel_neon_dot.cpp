@@ -61,7 +61,8 @@ void gemmNeonDot(const uint8_t* a, int rows, const PackedWeights& w, int32_t* ac
 }  // namespace
 
 const Int8Kernel* neonDotKernel() {
-  static const Int8Kernel kernel = {"neondot", kAlign, packNeonDot, gemmNeonDot, nullptr, requantizeReference, addReference};
+  static const Int8Kernel kernel = {
+      "neondot", kAlign, packNeonDot, gemmNeonDot, nullptr, requantizeReference, addReference};
   return &kernel;
 }
 

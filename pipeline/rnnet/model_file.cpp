@@ -31,11 +31,17 @@ const std::map<std::string, OpType>& opsByName() {
 template <typename T>
 const char* dtypeName();
 template <>
-const char* dtypeName<float>() { return "f32"; }
+const char* dtypeName<float>() {
+  return "f32";
+}
 template <>
-const char* dtypeName<int8_t>() { return "i8"; }
+const char* dtypeName<int8_t>() {
+  return "i8";
+}
 template <>
-const char* dtypeName<int32_t>() { return "i32"; }
+const char* dtypeName<int32_t>() {
+  return "i32";
+}
 
 uint64_t readU64(const char* p) {
   uint64_t v = 0;
@@ -155,8 +161,12 @@ json nodeJson(const Node& n, Writer& writer) {
       j["shift"] = n.shift;
       break;
     case OpType::Conv: {
-      j.update({{"k", n.k}, {"stride", n.stride}, {"pad", n.pad}, {"cin", n.cin},
-                {"cout", n.cout}, {"relu", n.relu}});
+      j.update({{"k", n.k},
+                {"stride", n.stride},
+                {"pad", n.pad},
+                {"cin", n.cin},
+                {"cout", n.cout},
+                {"relu", n.relu}});
       const std::vector<int64_t> wshape = {n.cout, n.k, n.k, n.cin};
       if (n.quantized) {
         j["quantized"] = true;
@@ -164,7 +174,8 @@ json nodeJson(const Node& n, Writer& writer) {
         j["bias_q"] = writer.tensor(n.qbias, {n.cout});
         j["weight_scale"] = writer.tensor(n.weightScale, {n.cout});
         j["float_output"] = n.floatOutput;
-        if (!n.floatOutput) j.update({{"out_scale", n.outQ.scale}, {"out_zero_point", n.outQ.zeroPoint}});
+        if (!n.floatOutput)
+          j.update({{"out_scale", n.outQ.scale}, {"out_zero_point", n.outQ.zeroPoint}});
       } else {
         j["weight"] = writer.tensor(n.weight, wshape);
         j["bias"] = writer.tensor(n.bias, {n.cout});
@@ -182,7 +193,8 @@ json nodeJson(const Node& n, Writer& writer) {
       break;
     case OpType::Add:
       j["relu"] = n.relu;
-      if (n.outQ.scale > 0) j.update({{"out_scale", n.outQ.scale}, {"out_zero_point", n.outQ.zeroPoint}});
+      if (n.outQ.scale > 0)
+        j.update({{"out_scale", n.outQ.scale}, {"out_zero_point", n.outQ.zeroPoint}});
       break;
     case OpType::NormalizeFacing:
       j["eps"] = n.eps;
@@ -214,8 +226,8 @@ Graph readModelFile(const std::string& path) {
   const uint64_t actual = data.size() - kModelHeaderSize;
   if (payloadSize != actual)
     throw Error(path + ": truncated or over-long model file (header says " +
-                std::to_string(payloadSize) + " payload bytes, file has " +
-                std::to_string(actual) + ")");
+                std::to_string(payloadSize) + " payload bytes, file has " + std::to_string(actual) +
+                ")");
   const char* payload = data.data() + kModelHeaderSize;
   if (crc32(payload, payloadSize) != crc)
     throw Error(path + ": model file is corrupted (CRC-32 mismatch)");

@@ -38,8 +38,10 @@ void quantizeWeights(Node& n, QuantParams inQ) {
     for (size_t k = 0; k < perChannel; ++k)
       n.qweight[o * perChannel + k] =
           static_cast<int8_t>(std::clamp<long>(std::lround(w[k] / scale), -127, 127));
-    const double biasUnits = static_cast<double>(n.bias[o]) / (static_cast<double>(inQ.scale) * scale);
-    n.qbias[o] = static_cast<int32_t>(std::clamp<double>(std::round(biasUnits), -2147483647.0, 2147483647.0));
+    const double biasUnits =
+        static_cast<double>(n.bias[o]) / (static_cast<double>(inQ.scale) * scale);
+    n.qbias[o] = static_cast<int32_t>(
+        std::clamp<double>(std::round(biasUnits), -2147483647.0, 2147483647.0));
   }
   n.weight.clear();
   n.bias.clear();
@@ -102,7 +104,8 @@ Graph quantizeGraph(const Model& floatModel, const std::vector<Tensor>& calibrat
     }
     switch (n.op) {
       case OpType::Conv: {
-        const bool head = std::none_of(consumers[n.output].begin(), consumers[n.output].end(), inNet);
+        const bool head =
+            std::none_of(consumers[n.output].begin(), consumers[n.output].end(), inNet);
         quantizeWeights(n, quant[n.inputs[0]]);
         n.floatOutput = head;
         if (!head) n.outQ = paramsOf(n.output);

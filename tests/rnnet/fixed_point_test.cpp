@@ -25,7 +25,7 @@ TEST(FixedPoint, DoublingHighMulRoundsAndSaturates) {
   const int32_t min = std::numeric_limits<int32_t>::min();
   EXPECT_EQ(saturatingRoundingDoublingHighMul(min, min), std::numeric_limits<int32_t>::max());
   EXPECT_EQ(saturatingRoundingDoublingHighMul(1 << 30, 1 << 30), 1 << 29);  // 0.5 * 0.5
-  EXPECT_EQ(saturatingRoundingDoublingHighMul(3, 1 << 30), 2);    // 1.5 -> 2
+  EXPECT_EQ(saturatingRoundingDoublingHighMul(3, 1 << 30), 2);              // 1.5 -> 2
   // gemmlowp's nudge (1 - 2^30 for negative products, then truncation) sends ties upwards.
   EXPECT_EQ(saturatingRoundingDoublingHighMul(-3, 1 << 30), -1);  // -1.5 -> -1
   EXPECT_EQ(saturatingRoundingDoublingHighMul(1, 1 << 30), 1);    // 0.5 -> 1

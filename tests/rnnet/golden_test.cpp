@@ -1,4 +1,5 @@
-// The C++ float path against PyTorch's outputs for the committed tiny model (tools/rnnet/make_golden.py).
+// The C++ float path against PyTorch's outputs for the committed tiny model
+// (tools/rnnet/make_golden.py).
 #include <gtest/gtest.h>
 
 #include <cmath>

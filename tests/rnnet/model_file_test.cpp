@@ -1,10 +1,10 @@
 // The model file: round trip, and a clear rig::Error (never a crash) for every kind of damage.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -139,17 +139,19 @@ TEST_F(ModelFileTest, RefusesMalformedOrInconsistentGraphs) {
   const uint64_t huge = 1000;
   std::memcpy(badLength.data(), &huge, 8);
   expectRefused(withPayload(badLength), "bad JSON length");
-  expectRefused(withPayload(payloadWithJson(
-                    R"({"values":2,"input":0,"input_channels":4,"outputs":{"reflectance":1,"normal":1},)"
-                    R"("nodes":[{"op":"warp","in":[0],"out":1}]})")),
-                "unknown op 'warp'");
+  expectRefused(
+      withPayload(payloadWithJson(
+          R"({"values":2,"input":0,"input_channels":4,"outputs":{"reflectance":1,"normal":1},)"
+          R"("nodes":[{"op":"warp","in":[0],"out":1}]})")),
+      "unknown op 'warp'");
   // A conv whose weight tensor points past the end of the blob.
-  expectRefused(withPayload(payloadWithJson(
-                    R"({"values":2,"input":0,"input_channels":4,"outputs":{"reflectance":1,"normal":1},)"
-                    R"("nodes":[{"op":"conv","in":[0],"out":1,"k":1,"pad":0,"cin":4,"cout":3,)"
-                    R"("weight":{"dtype":"f32","shape":[3,1,1,4],"offset":0,"bytes":48},)"
-                    R"("bias":{"dtype":"f32","shape":[3],"offset":48,"bytes":12}}]})")),
-                "lies outside the file");
+  expectRefused(
+      withPayload(payloadWithJson(
+          R"({"values":2,"input":0,"input_channels":4,"outputs":{"reflectance":1,"normal":1},)"
+          R"("nodes":[{"op":"conv","in":[0],"out":1,"k":1,"pad":0,"cin":4,"cout":3,)"
+          R"("weight":{"dtype":"f32","shape":[3,1,1,4],"offset":0,"bytes":48},)"
+          R"("bias":{"dtype":"f32","shape":[3],"offset":48,"bytes":12}}]})")),
+      "lies outside the file");
   // Channel counts that do not chain (cin 5 on a 4-channel input).
   std::string json =
       R"({"values":2,"input":0,"input_channels":4,"outputs":{"reflectance":1,"normal":1},)"
@@ -160,10 +162,11 @@ TEST_F(ModelFileTest, RefusesMalformedOrInconsistentGraphs) {
   payload.resize(payload.size() + 72, 0);
   expectRefused(withPayload(payload), "cin 5 but the input has 4 channels");
   // A value used before it is defined.
-  expectRefused(withPayload(payloadWithJson(
-                    R"({"values":3,"input":0,"input_channels":4,"outputs":{"reflectance":2,"normal":2},)"
-                    R"("nodes":[{"op":"sigmoid","in":[1],"out":2}]})")),
-                "not defined before use");
+  expectRefused(
+      withPayload(payloadWithJson(
+          R"({"values":3,"input":0,"input_channels":4,"outputs":{"reflectance":2,"normal":2},)"
+          R"("nodes":[{"op":"sigmoid","in":[1],"out":2}]})")),
+      "not defined before use");
 }
 
 }  // namespace

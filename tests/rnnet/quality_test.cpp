@@ -56,7 +56,8 @@ TEST(RnnetQuality, Int8MatchesFloatOnTrainedWeights) {
   const auto config = nlohmann::json::parse(floatModel.graph().configJson);
   const bool linearInput = config.value("input_color", std::string("linear")) == "linear";
   const std::vector<Scene> scenes = loadScenes(linearInput);
-  if (scenes.empty()) GTEST_SKIP() << "lrg360 synthetic scenes not found under " << RIG_SHARED_DATA_DIR;
+  if (scenes.empty())
+    GTEST_SKIP() << "lrg360 synthetic scenes not found under " << RIG_SHARED_DATA_DIR;
 
   std::unique_ptr<Model> int8Model;
   if (fs::exists(kModelDir / "rnnet_int8.rnnet")) {
@@ -64,7 +65,8 @@ TEST(RnnetQuality, Int8MatchesFloatOnTrainedWeights) {
   } else {
     std::vector<Tensor> calibration;
     for (const Scene& s : scenes) calibration.push_back(makeInputTensor(s.rgb, s.depth));
-    int8Model = std::make_unique<Model>(Model::fromGraph(quantizeGraph(floatModel, calibration, 2)));
+    int8Model =
+        std::make_unique<Model>(Model::fromGraph(quantizeGraph(floatModel, calibration, 2)));
   }
   RunOptions options;
   options.threads = 2;
@@ -75,8 +77,10 @@ TEST(RnnetQuality, Int8MatchesFloatOnTrainedWeights) {
       const char* regionName = region == eval::Region::Full ? "full" : "mid";
       const double maeFloat = eval::normalMaeDegrees(f.normal, s.normalGt, region);
       const double maeInt8 = eval::normalMaeDegrees(q.normal, s.normalGt, region);
-      const double smseFloat = eval::reflectanceSmse(linearToSrgb8(f.reflectance), s.albedoGt, region);
-      const double smseInt8 = eval::reflectanceSmse(linearToSrgb8(q.reflectance), s.albedoGt, region);
+      const double smseFloat =
+          eval::reflectanceSmse(linearToSrgb8(f.reflectance), s.albedoGt, region);
+      const double smseInt8 =
+          eval::reflectanceSmse(linearToSrgb8(q.reflectance), s.albedoGt, region);
       std::printf("%s %s: normal MAE float %.2f int8 %.2f deg; sMSE float %.4f int8 %.4f\n",
                   s.name.c_str(), regionName, maeFloat, maeInt8, smseFloat, smseInt8);
       EXPECT_LE(std::fabs(maeInt8 - maeFloat), 1.0) << s.name << " " << regionName;

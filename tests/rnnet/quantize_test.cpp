@@ -2,22 +2,21 @@
 // the model file, and close to the float model (tolerances documented in pipeline/rnnet/README.md).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/quantize.h"
 #include "tests/rnnet/test_support.h"
 
-
 namespace rig::rnnet {
 namespace {
 
 struct Difference {
-  double normalDegrees = 0;       // mean angle between int8 and float normals
-  double reflectanceRelMse = 0;   // mean((r8 - rf)^2) / mean(rf^2)
+  double normalDegrees = 0;      // mean angle between int8 and float normals
+  double reflectanceRelMse = 0;  // mean((r8 - rf)^2) / mean(rf^2)
 };
 
 Difference compare(const std::pair<Tensor, Tensor>& q, const std::pair<Tensor, Tensor>& f) {
@@ -31,7 +30,8 @@ Difference compare(const std::pair<Tensor, Tensor>& q, const std::pair<Tensor, T
   for (size_t p = 0; p < pixels; ++p) {
     const float* a = q.second.f.data() + 3 * p;
     const float* b = f.second.f.data() + 3 * p;
-    const double dot = std::clamp(double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2], -1.0, 1.0);
+    const double dot =
+        std::clamp(double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2], -1.0, 1.0);
     angle += std::acos(dot) * 180.0 / 3.14159265358979323846;
   }
   d.normalDegrees = angle / pixels;
@@ -54,7 +54,8 @@ class QuantizeTest : public ::testing::Test {
   static void SetUpTestSuite() {
     floatModel_ = new Model(Model::load(test::dataDir() + "/tiny.rnnet"));
     const Tensor input = test::goldenInput(128, 256);
-    int8Model_ = new Model(Model::fromGraph(quantizeGraph(*floatModel_, {input, variant(input)}, 2)));
+    int8Model_ =
+        new Model(Model::fromGraph(quantizeGraph(*floatModel_, {input, variant(input)}, 2)));
   }
   static void TearDownTestSuite() {
     delete floatModel_;
@@ -112,8 +113,9 @@ TEST_F(QuantizeTest, AllKernelsAndThreadCountsGiveIdenticalResults) {
 }
 
 TEST_F(QuantizeTest, Int8ModelSurvivesTheModelFile) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("rnnet_int8_" + std::to_string(::getpid()) + ".rnnet")).string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("rnnet_int8_" + std::to_string(::getpid()) + ".rnnet"))
+                               .string();
   int8Model_->save(path);
   const Model loaded = Model::load(path);
   std::filesystem::remove(path);
@@ -124,11 +126,13 @@ TEST_F(QuantizeTest, Int8ModelSurvivesTheModelFile) {
 
 TEST_F(QuantizeTest, Int8StaysCloseToFloat) {
   // Random tiny weights are a harsh case (no training to make ranges benign); the tolerances
-  // here are the measured errors (1.66 deg, 2e-5) with about 2x headroom (README, "Quantization error").
+  // here are the measured errors (1.66 deg, 2e-5) with about 2x headroom (README, "Quantization
+  // error").
   const Tensor input = test::goldenInput(128, 256);
   const Difference d = compare(int8Model_->runTensor(input, {}), floatModel_->runTensor(input, {}));
-  std::printf("int8 vs float (tiny random net, golden input): normal %.3f deg, reflectance rel. MSE %.5f\n",
-              d.normalDegrees, d.reflectanceRelMse);
+  std::printf(
+      "int8 vs float (tiny random net, golden input): normal %.3f deg, reflectance rel. MSE %.5f\n",
+      d.normalDegrees, d.reflectanceRelMse);
   EXPECT_LT(d.normalDegrees, 3.5);
   EXPECT_LT(d.reflectanceRelMse, 1e-4);
   // Quantization does change something: the int8 model is not secretly running float.

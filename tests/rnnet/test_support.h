@@ -8,7 +8,9 @@
 
 namespace rig::rnnet::test {
 
-inline std::string dataDir() { return std::string(RIG_RNNET_TEST_DATA_DIR); }
+inline std::string dataDir() {
+  return std::string(RIG_RNNET_TEST_DATA_DIR);
+}
 
 // Same formula as tools/rnnet/make_golden.py golden_input (computed in double, stored float).
 inline Tensor goldenInput(int h, int w) {
