@@ -23,8 +23,8 @@ struct RefineOptions {
   float lambdaShading = 10.f;      // lambda2
   float pull = 0.5f;  // mu: measured best of 0.1-2 on rig synth rooms (pipeline/refine/README.md)
   int outerIterations = 3;
-  int tvIterations = 40;  // Chambolle-Pock steps per outer iteration
-  int cgIterations = 25;  // conjugate-gradient steps per outer iteration and channel
+  int tvIterations = 25;  // Chambolle-Pock steps per outer iteration
+  int cgIterations = 8;   // conjugate-gradient steps per outer iteration and channel
   // Pixels brighter (max channel) than brightClip x the median are light sources or highlights,
   // which R.S cannot explain: they are left out of the data term (their R and S follow the
   // priors).
