@@ -210,7 +210,15 @@ TEST(RnnetKernels, Int8ConvolutionsAreBitExactAcrossKernelsAndThreads) {
                         {3, 2, 12, 20, 9, 18, true, false},
                         {7, 2, 4, 32, 14, 28, true, false},
                         {3, 1, 64, 64, 4, 8, true, false},
-                        {3, 1, 8, 8, 1, 2, true, false}};
+                        {3, 1, 8, 8, 1, 2, true, false},
+                        // wide rows: full AVX-512 tiles of pixels sharing registers (<= 4 and
+                        // <= 8 channels, pixel strides 8-32 bytes)
+                        {3, 1, 8, 3, 3, 100, false, true},
+                        {3, 2, 4, 4, 5, 200, true, false},
+                        {1, 1, 8, 2, 2, 60, false, false},
+                        {3, 1, 8, 8, 3, 52, true, false},
+                        {3, 2, 16, 5, 4, 110, false, false},
+                        {1, 2, 16, 7, 3, 98, true, false}};
   const QuantParams inQ{0.02f, 121};
   for (const Case& c : cases) {
     const Node n = randomConv(c.k, c.stride, c.cin, c.cout, c.relu, c.floatOutput, rng);
