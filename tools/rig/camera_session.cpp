@@ -88,7 +88,8 @@ std::unique_ptr<drivers::Camera> makeLiveCamera(const std::string& spec) {
                    "': no attached V4L2 camera has that identity (see rig cameras)");
 }
 
-void startCamera(drivers::Camera& camera, const std::string& role, int width, int height) {
+drivers::CameraMode startCamera(drivers::Camera& camera, const std::string& role, int width,
+                                int height) {
   const std::string name = role + " camera " + camera.identity().node;
   if (int e = camera.open()) throw rig::Error(name + ": cannot open: " + std::strerror(-e));
   const auto modes = camera.modes();
@@ -112,6 +113,7 @@ void startCamera(drivers::Camera& camera, const std::string& role, int width, in
     throw rig::Error(name + ": cannot set its mode: " + std::strerror(-e));
   }
   if (int e = camera.start()) throw rig::Error(name + ": cannot start: " + std::strerror(-e));
+  return chosen;
 }
 
 namespace {
@@ -153,7 +155,11 @@ void streamOne(size_t index, drivers::Camera& camera, const StreamSettings& sett
       while (drivers::monotonicNowNs() < giveUp) {
         if (camera.open() == 0) {
           const auto modes = camera.modes();
-          if (!modes.empty() && camera.configure(modes.front()) == 0 && camera.start() == 0) {
+          const drivers::CameraMode mode =
+              index < settings.modes.size()
+                  ? settings.modes[index]
+                  : (modes.empty() ? drivers::CameraMode{} : modes.front());
+          if (camera.configure(mode) == 0 && camera.start() == 0) {
             back = true;
             break;
           }

@@ -24,8 +24,9 @@ std::shared_ptr<drivers::Recording> loadRecordingOrThrow(const std::string& dire
 std::unique_ptr<drivers::Camera> makeLiveCamera(const std::string& spec);
 
 // Opens, configures (the first mode, or the one of `width` x `height` when given) and starts;
-// throws rig::Error naming the camera.
-void startCamera(drivers::Camera& camera, const std::string& role, int width = 0, int height = 0);
+// returns the mode; throws rig::Error naming the camera.
+drivers::CameraMode startCamera(drivers::Camera& camera, const std::string& role, int width = 0,
+                                int height = 0);
 
 // What one camera delivered while streaming.
 struct StreamLog {
@@ -47,6 +48,8 @@ struct StreamSettings {
   bool keepImages = true;
   // Stops camera i early once this says so (a replay that has played every frame).
   std::function<bool(size_t)> finished;
+  // The mode camera i is brought back in after an unplug (default: its first mode).
+  std::vector<drivers::CameraMode> modes;
 };
 
 // Streams every camera on its own thread until its limit; unplugs are handled by closing and

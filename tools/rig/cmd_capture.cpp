@@ -72,8 +72,8 @@ int runCapture(int argc, char** argv) {
       cameras.push_back(std::move(camera));
     }
   }
-  rig::cli::startCamera(*cameras[0], "top");
-  rig::cli::startCamera(*cameras[1], "bottom");
+  const std::vector<rig::drivers::CameraMode> modes = {
+      rig::cli::startCamera(*cameras[0], "top"), rig::cli::startCamera(*cameras[1], "bottom")};
   // The same manual settings on both, so the pair matches photometrically.
   rig::drivers::CameraControls controls;
   if (options.has("exposure")) {
@@ -92,13 +92,14 @@ int runCapture(int argc, char** argv) {
                        ": cannot set exposure/gain/white balance: " + std::strerror(-e));
     }
   }
-  double fps = cameras[0]->modes().front().fps;
+  double fps = modes[0].fps;
   if (!(fps > 0)) fps = 15;
   const double maxSkewMs = options.has("max-skew-ms") ? options.positive("max-skew-ms") : 500 / fps;
 
   rig::cli::StreamSettings settings;
   settings.maxFrames = static_cast<int>(frames);
   settings.idleStopNs = 3000000000;
+  settings.modes = modes;
   if (!replays.empty()) settings.finished = [&](size_t i) { return replays[i]->finished(); };
   const auto logs =
       rig::cli::streamCameras({cameras[0].get(), cameras[1].get()}, {"top", "bottom"}, settings);

@@ -53,8 +53,8 @@ void recordLive(const rig::cli::Options& options, const std::string& out) {
   if (frames < 1) throw rig::cli::UsageError("--frames must be at least 1");
   auto top = rig::cli::makeLiveCamera(options.text("top"));
   auto bottom = rig::cli::makeLiveCamera(options.text("bottom"));
-  rig::cli::startCamera(*top, "top");
-  rig::cli::startCamera(*bottom, "bottom");
+  const std::vector<rig::drivers::CameraMode> modes = {rig::cli::startCamera(*top, "top"),
+                                                       rig::cli::startCamera(*bottom, "bottom")};
   rig::drivers::RecordingWriter writer;
   std::string error;
   if (writer.create(out, error) != 0) throw rig::Error(error);
@@ -64,13 +64,14 @@ void recordLive(const rig::cli::Options& options, const std::string& out) {
     rig::drivers::RecordedCamera recorded;
     recorded.id = roles[i];
     recorded.identity = cameras[i]->identity();
-    recorded.mode = cameras[i]->modes().front();
+    recorded.mode = modes[i];
     cameras[i]->getControls(recorded.controls);
     writer.addCamera(recorded);
   }
   rig::cli::StreamSettings settings;
   settings.maxFrames = frames;
   settings.idleStopNs = 2000000000;
+  settings.modes = modes;
   const auto logs = rig::cli::streamCameras(cameras, roles, settings);
   for (const auto& log : logs) {
     if (!log.failure.empty()) throw rig::Error(log.role + " camera: " + log.failure);
