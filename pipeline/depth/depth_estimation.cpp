@@ -25,7 +25,8 @@ constexpr float kConfidentMargin = 0.3f;
 // Confidence given to a filled pixel: it is a guess from its surroundings.
 constexpr float kFilledConfidence = 0.05f;
 
-void validate(const cv::Mat& top, const cv::Mat& bottom, double baseline) {
+void validate(const cv::Mat& top, const cv::Mat& bottom, double baseline,
+              const DepthOptions& options) {
   requireEquirect(top, "top image");
   requireEquirect(bottom, "bottom image");
   if (top.size() != bottom.size()) {
@@ -42,6 +43,10 @@ void validate(const cv::Mat& top, const cv::Mat& bottom, double baseline) {
   if (!(baseline > 0.0) || !std::isfinite(baseline)) {
     throw Error("baseline must be a finite positive number of metres, got " +
                 std::to_string(baseline));
+  }
+  if (!(options.minDepth > 0.0) || !std::isfinite(options.minDepth)) {
+    throw Error("minimum depth must be a finite positive number of metres, got " +
+                std::to_string(options.minDepth));
   }
 }
 
@@ -109,7 +114,7 @@ int disparityRange(int height, double baseline, double minDepth) {
 
 DepthResult estimateDepth(const cv::Mat& top, const cv::Mat& bottom, double baseline,
                           const DepthOptions& options) {
-  validate(top, bottom, baseline);
+  validate(top, bottom, baseline, options);
   const Equirect grid = Equirect::of(top);
   const double scale = grid.height / 512.0;
   DepthResult result;

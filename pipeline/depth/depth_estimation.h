@@ -23,7 +23,8 @@ struct DepthOptions {
   // error grows as 1 / sin): those pixels are filled from their surroundings.
   double poleSine = 0.3;
   // Sub-pixel refinement by intensity alignment: window radius (pixels at 512 rows) and
-  // Gauss-Newton steps (0 keeps the parabola fit of the aggregated cost).
+  // Gauss-Newton steps (0 keeps the parabola fit of the aggregated cost). Off by default: on
+  // lrg360 it did not help (bedroom AbsRel 0.076 with 3 steps, 0.074 without).
   int refineRadius = 3;
   int refineIterations = 0;
   // Final edge-aware smoothing of the depth guided by the top image (SGM only).
@@ -45,7 +46,8 @@ struct DepthResult {
 int disparityRange(int height, double baseline, double minDepth);
 
 // top, bottom: CV_8UC3 RGB or CV_8UC1, same size, W = 2H, rectified (DESIGN.md). Throws
-// rig::Error for mismatched or non-equirect images and a baseline that is not finite and > 0.
+// rig::Error for mismatched or non-equirect images, and a baseline or options.minDepth that is
+// not finite and > 0.
 DepthResult estimateDepth(const cv::Mat& top, const cv::Mat& bottom, double baseline,
                           const DepthOptions& options = {});
 

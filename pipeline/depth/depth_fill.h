@@ -21,9 +21,10 @@ void fillPolarCaps(cv::Mat& depth);
 // edge-aware (jointBilateral() restores the edges). Holes stay only if nothing is valid.
 void fillSmoothly(cv::Mat& depth);
 
-// Joint bilateral filter of `depth` guided by `guide` (CV_8UC3 or CV_8UC1, same size),
-// weighting each neighbour by `weight` (CV_32F >= 0, e.g. confidence) as well; columns wrap
-// at the seam. Pixels whose neighbourhood has no weight keep their value.
+// Joint bilateral filter of `depth` guided by the grey levels of `guide` (CV_8UC3 RGB or
+// CV_8UC1, same size), weighting each neighbour by `weight` (CV_32F >= 0, e.g. confidence) as
+// well; separable (a pass along rows, wrapping at the seam, then along columns), radius >= 1.
+// Pixels whose neighbourhood has no weight keep their value.
 cv::Mat jointBilateral(const cv::Mat& depth, const cv::Mat& guide, const cv::Mat& weight,
                        int radius, double colourSigma);
 

@@ -157,6 +157,9 @@ TEST(EstimateDepth, RejectsBadInput) {
   EXPECT_THROW(estimateDepth(image, image, -0.2), Error);
   EXPECT_THROW(estimateDepth(image, image, std::nan("")), Error);
   EXPECT_THROW(estimateDepth(image, image, INFINITY), Error);
+  DepthOptions noRange;
+  noRange.minDepth = 0.0;
+  EXPECT_THROW(estimateDepth(image, image, 0.2, noRange), Error);
 }
 
 }  // namespace
