@@ -3,7 +3,7 @@
 # a trained model is shipped.
 rig_add_test(rnnet_tests
   SOURCES golden_test.cpp fixed_point_test.cpp kernel_test.cpp model_file_test.cpp quantize_test.cpp ops_test.cpp
-  LIBS rig_rnnet nlohmann_json::nlohmann_json)
+  LIBS rig_rnnet rig_core nlohmann_json::nlohmann_json)
 target_compile_definitions(rnnet_tests PRIVATE
   RIG_RNNET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 

@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/core/image_io.h"
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/quantize.h"
 #include "tests/rnnet/test_support.h"
@@ -137,6 +140,24 @@ TEST_F(QuantizeTest, Int8StaysCloseToFloat) {
   EXPECT_LT(d.reflectanceRelMse, 1e-4);
   // Quantization does change something: the int8 model is not secretly running float.
   EXPECT_GT(d.reflectanceRelMse, 0.0);
+}
+
+TEST_F(QuantizeTest, Int8StaysCloseToFloatOnARealScene) {
+  // lrg360 bedroom (RGB + ground-truth depth) at 128 x 256; calibration did not see it.
+  // Measured 1.29 deg and 1e-5; the same tolerances as the golden input.
+  const std::string dir = std::string(RIG_SHARED_DATA_DIR) + "/lrg360/synthetic/bedroom";
+  if (!std::filesystem::exists(dir + "/up.png")) GTEST_SKIP() << "no lrg360 data under " << dir;
+  cv::Mat rgb, depth;
+  cv::resize(readLinearRgb(dir + "/up.png"), rgb, cv::Size(256, 128), 0, 0, cv::INTER_AREA);
+  cv::resize(readExr(dir + "/depth_gt.exr"), depth, cv::Size(256, 128), 0, 0, cv::INTER_AREA);
+  const Tensor input = makeInputTensor(rgb, depth);
+  const Difference d = compare(int8Model_->runTensor(input, {}), floatModel_->runTensor(input, {}));
+  std::printf(
+      "int8 vs float (tiny random net, lrg360 bedroom): normal %.3f deg, reflectance rel. MSE "
+      "%.5f\n",
+      d.normalDegrees, d.reflectanceRelMse);
+  EXPECT_LT(d.normalDegrees, 3.5);
+  EXPECT_LT(d.reflectanceRelMse, 1e-4);
 }
 
 }  // namespace
