@@ -70,7 +70,7 @@ class QuantizeTest : public ::testing::Test {
 Model* QuantizeTest::floatModel_ = nullptr;
 Model* QuantizeTest::int8Model_ = nullptr;
 
-TEST_F(QuantizeTest, QuantParamsCoverTheRangeAndZero) {
+TEST(QuantizeParams, CoverTheRangeAndZero) {
   const QuantParams relu = chooseQuantParams(0.0f, 2.55f);
   EXPECT_EQ(relu.zeroPoint, 0);
   EXPECT_NEAR(relu.scale, 0.01f, 1e-7);
