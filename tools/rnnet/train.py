@@ -25,11 +25,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dataset  # noqa: E402
 import rnnet_model  # noqa: E402
 
-# The shipped architecture: export.py's "shipped" widths, 7 input channels (sRGB, depth, the
-# normal from the depth) and the depth normal as the base that the nets correct.
+# The shipped architecture: export.py's "shipped" widths with the quarter net's deepest stage
+# at 128 (2.9 M parameters, so float + int8 files stay under 20 MB), 7 input channels (sRGB,
+# depth, the normal from the depth), and the bases (depth normal, colour) the nets correct.
 CONFIG = {
     "full": {"widths": [8, 16, 32, 64, 128], "out": 8, "blocks": [1, 1, 1, 1]},
-    "quarter": {"widths": [32, 32, 64, 128, 256], "out": 16, "blocks": [2, 2, 2, 2]},
+    "quarter": {"widths": [32, 32, 64, 128, 128], "out": 16, "blocks": [2, 2, 2, 2]},
     "input_channels": 7,
     "input_scale": [1.0, 1.0, 1.0, 0.25, 1.0, 1.0, 1.0],
     "input_shift": [0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0],

@@ -1,0 +1,98 @@
+// `rig rnnet`: reflectance and normals of a top image + depth with the RN-Net model (int8 default).
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/color.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/image_io.h"
+#include "pipeline/core/normal_codec.h"
+#include "pipeline/rnnet/depth_normals.h"
+#include "pipeline/rnnet/model.h"
+#include "tools/cli/options.h"
+#include "tools/rig/command.h"
+#include "tools/rig/rnnet_inputs.h"
+
+namespace {
+
+// The shipped nets predict sRGB-encoded reflectance (the space `rig eval` scores in); older or
+// foreign graphs without that note in their config are taken as linear.
+bool predictsSrgbReflectance(const rig::rnnet::Graph& graph) {
+  const auto config = nlohmann::json::parse(graph.configJson, nullptr, false);
+  return config.is_object() && config.value("reflectance", std::string()) == "srgb";
+}
+
+cv::Mat toPng8(const cv::Mat& unitFloat) {
+  cv::Mat out;
+  unitFloat.convertTo(out, CV_8UC3, 255.0);  // saturating, rounds to nearest
+  return out;
+}
+
+int runRnnet(int argc, char** argv) {
+  rig::cli::Options options(
+      "rnnet",
+      "Runs RN-Net on a top equirect image and its depth: writes reflectance.exr (linear RGB), "
+      "reflectance.png (sRGB), normal.exr (unit camera-frame normals, x right, y down, z forward) "
+      "and normal.png (the lrg360 encoding) into DIR. Without --model the shipped int8 model "
+      "(models/rnnet-v1-int8.rnm; with --float models/rnnet-v1-float.rnm) is used, found under "
+      "<exe>/../share/rig/models or the source tree the binary was built from.");
+  options.required("top", "IMAGE", "top image: 8-bit sRGB PNG, or linear EXR")
+      .required("depth", "EXR", "radial depth of the top image (one channel, metres)")
+      .value("model", "FILE", "model file (.rnm); default: the shipped model")
+      .flag("float", "use the shipped float model instead of the int8 one")
+      .value("threads", "N", "worker threads", "2")
+      .required("out", "DIR", "output folder (created)");
+  if (!options.parse(argc, argv)) return 0;
+  const long threads = options.integer("threads");
+  if (threads < 1 || threads > 256) throw rig::cli::UsageError("--threads must be 1..256");
+  const std::string modelPath =
+      options.has("model") ? options.text("model")
+                           : rig::cli::findShippedModel(options.flagSet("float")
+                                                            ? rig::cli::kShippedFloatModel
+                                                            : rig::cli::kShippedInt8Model);
+  const rig::rnnet::Model model = rig::rnnet::Model::load(modelPath);
+  const rig::cli::RnnetInputs in =
+      rig::cli::loadRnnetInputs(options.text("top"), options.text("depth"));
+  const int divisor = model.inputDivisor();
+  if (in.srgb.cols != 2 * in.srgb.rows || in.srgb.rows % divisor != 0)
+    throw rig::Error(options.text("top") + ": size " + std::to_string(in.srgb.cols) + "x" +
+                     std::to_string(in.srgb.rows) + " must have W = 2H with H divisible by " +
+                     std::to_string(divisor) + " for " + modelPath);
+
+  const auto start = std::chrono::steady_clock::now();
+  rig::rnnet::RunOptions run;
+  run.threads = static_cast<int>(threads);
+  auto [reflectance, normal] = model.runTensor(
+      rig::rnnet::makeNetworkInput(in.srgb, in.depth, model.graph().inputChannels), run);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  cv::Mat r(reflectance.height, reflectance.width, CV_32FC3, reflectance.f.data());
+  cv::Mat n(normal.height, normal.width, CV_32FC3, normal.f.data());
+
+  const std::filesystem::path out(options.text("out"));
+  std::filesystem::create_directories(out);
+  cv::Mat linear = r.clone(), srgb = r.clone();
+  if (predictsSrgbReflectance(model.graph()))
+    linear.forEach<cv::Vec3f>([](cv::Vec3f& v, const int*) {
+      for (int c = 0; c < 3; ++c) v[c] = rig::srgbToLinear(v[c]);
+    });
+  else
+    srgb.forEach<cv::Vec3f>([](cv::Vec3f& v, const int*) {
+      for (int c = 0; c < 3; ++c) v[c] = rig::linearToSrgb(v[c]);
+    });
+  rig::writeExr((out / "reflectance.exr").string(), linear);
+  rig::writePng((out / "reflectance.png").string(), toPng8(srgb));
+  rig::writeExr((out / "normal.exr").string(), n);
+  rig::writePng((out / "normal.png").string(), rig::encodeNormalPng(n));
+  std::cout << "rig rnnet: wrote " << out.string() << " (" << (model.isInt8() ? "int8" : "float")
+            << " model " << modelPath << ", " << in.srgb.cols << "x" << in.srgb.rows << ", "
+            << seconds << " s)\n";
+  return 0;
+}
+
+}  // namespace
+
+RIG_COMMAND("rnnet", "reflectance and normals with RN-Net (shipped int8 model by default)",
+            runRnnet);
