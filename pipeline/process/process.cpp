@@ -1,0 +1,189 @@
+// The whole processing of one rectified capture pair.
+#include "pipeline/process/process.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "pipeline/core/color.h"
+#include "pipeline/core/equirect.h"
+#include "pipeline/core/error.h"
+#include "pipeline/envlight/near_field_light.h"
+#include "pipeline/insert/sphere_insert.h"
+#include "pipeline/rnnet/model.h"
+#include "pipeline/shading/depth_normals.h"
+
+namespace rig::process {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void requireCapture(const Capture& capture) {
+  requireEquirect(capture.top, "top image");
+  requireEquirect(capture.bottom, "bottom image");
+  if (capture.top.type() != CV_8UC3 || capture.bottom.type() != CV_8UC3) {
+    throw Error("top and bottom images must be 8-bit RGB");
+  }
+  if (capture.top.size() != capture.bottom.size()) {
+    throw Error("top image is " + std::to_string(capture.top.cols) + "x" +
+                std::to_string(capture.top.rows) + " but bottom image is " +
+                std::to_string(capture.bottom.cols) + "x" + std::to_string(capture.bottom.rows));
+  }
+  if (!capture.topLinear.empty() &&
+      (capture.topLinear.size() != capture.top.size() || capture.topLinear.type() != CV_32FC3)) {
+    throw Error("the linear top image must be RGB float of the top image's size");
+  }
+  if (!(capture.baseline > 0.0) || !std::isfinite(capture.baseline)) {
+    throw Error("baseline must be a finite number of metres > 0");
+  }
+}
+
+// Reflectance that explains the image under `shading`, for runs without a network:
+// R = I / S, scaled so its 99th percentile is 0.9, clipped to [0, 1].
+cv::Mat reflectanceFromShading(const cv::Mat& image, const cv::Mat& shading) {
+  cv::Mat ratio(image.size(), CV_32FC3, cv::Scalar::all(0));
+  std::vector<float> values;
+  values.reserve(image.total());
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u) {
+      const cv::Vec3f i = image.at<cv::Vec3f>(v, u);
+      const cv::Vec3f s = shading.at<cv::Vec3f>(v, u);
+      cv::Vec3f r;
+      for (int c = 0; c < 3; ++c) r[c] = s[c] > 1e-6f ? i[c] / s[c] : 0.f;
+      ratio.at<cv::Vec3f>(v, u) = r;
+      values.push_back(std::max({r[0], r[1], r[2]}));
+    }
+  }
+  const size_t k = values.size() * 99 / 100;
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  const float scale = values[k] > 0.f ? 0.9f / values[k] : 1.f;
+  ratio.forEach<cv::Vec3f>([scale](cv::Vec3f& r, const int*) {
+    for (int c = 0; c < 3; ++c) r[c] = std::clamp(r[c] * scale, 0.f, 1.f);
+  });
+  return ratio;
+}
+
+// A horizontal unit vector perpendicular to the direction of p, for placing a second sphere.
+Eigen::Vector3d sideways(const Eigen::Vector3d& p) {
+  Eigen::Vector3d side = Eigen::Vector3d::UnitY().cross(p);
+  if (side.norm() < 1e-9) side = Eigen::Vector3d::UnitX();
+  return side.normalized();
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> automaticProbes(const cv::Mat& depth) {
+  const Equirect grid = Equirect::of(depth);
+  std::vector<Eigen::Vector3d> probes;
+  const int v = grid.height / 2;
+  for (int quarter = 0; quarter < 4; ++quarter) {
+    const int u = (grid.width / 2 + quarter * grid.width / 4) % grid.width;
+    // The nearest surface over a small window, so a thin object does not hide behind a pixel.
+    float nearest = 0.f;
+    for (int dv = -2; dv <= 2; ++dv) {
+      for (int du = -2; du <= 2; ++du) {
+        const float d = depth.at<float>(v + dv, (u + du + grid.width) % grid.width);
+        if (d > 0.f && std::isfinite(d) && (nearest == 0.f || d < nearest)) nearest = d;
+      }
+    }
+    if (nearest < 0.8f) continue;
+    const double distance = std::max(0.5, 0.5 * nearest);
+    probes.push_back(grid.direction(u, v) * distance);
+  }
+  return probes;
+}
+
+ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
+                             const ProcessOptions& options, const Progress& progress) {
+  requireCapture(capture);
+  ProcessResult result;
+  const int stageCount = 6;
+  int stageIndex = 0;
+  Clock::time_point started;
+  auto begin = [&](const std::string& stage) {
+    if (progress) progress(stage, stageIndex, stageCount);
+    ++stageIndex;
+    started = Clock::now();
+  };
+  auto end = [&](const std::string& stage) {
+    result.times.push_back({stage, std::chrono::duration<double>(Clock::now() - started).count()});
+  };
+
+  begin("depth");
+  result.depth = depth::estimateDepth(capture.top, capture.bottom, capture.baseline, options.depth);
+  end("depth");
+
+  begin("envlight");
+  result.topLinear = capture.topLinear.empty() ? srgbToLinear(capture.top) : capture.topLinear;
+  const envlight::NearFieldLight light(result.topLinear, result.depth.depth);
+  end("envlight");
+
+  begin("rnnet");
+  cv::Mat rnnetReflectance;
+  if (model) {
+    cv::Mat srgb;
+    capture.top.convertTo(srgb, CV_32FC3, 1.0 / 255.0);
+    rnnet::RunOptions run;
+    run.threads = options.threads;
+    rnnet::Prediction prediction = model->run(srgb, result.depth.depth, run);
+    result.normal = prediction.normal;
+    rnnetReflectance = prediction.reflectance;
+    result.normalSource = model->isInt8() ? "rnnet int8" : "rnnet float";
+  } else {
+    result.normal = shading::normalsFromDepth(result.depth.depth);
+    result.normalSource = "depth";
+  }
+  end("rnnet");
+
+  begin("shading");
+  shading::ShadingOptions shadingOptions = options.shading;
+  shadingOptions.threads = options.threads;
+  result.shadingInitial = shading::shadingMap(result.topLinear, result.depth.depth, result.normal,
+                                              shadingOptions, &result.shadingStats);
+  result.reflectanceCoarse = rnnetReflectance.empty()
+                                 ? reflectanceFromShading(result.topLinear, result.shadingInitial)
+                                 : rnnetReflectance;
+  end("shading");
+
+  begin("refine");
+  refine::RefineOptions refineOptions = options.refine;
+  refineOptions.threads = options.threads;
+  refine::RefineResult refined = refine::refineIntrinsics(
+      result.topLinear, result.reflectanceCoarse, result.shadingInitial, refineOptions);
+  result.reflectanceRefined = refined.reflectance;
+  result.shadingRefined = refined.shading;
+  result.refineEnergy = refined.energy;
+  end("refine");
+
+  begin("lighting");
+  const int mapHeight = options.mapHeight > 0 ? options.mapHeight : capture.top.rows;
+  const cv::Size mapSize(2 * mapHeight, mapHeight);
+  const std::vector<Eigen::Vector3d> points =
+      options.probes.empty() ? automaticProbes(result.depth.depth) : options.probes;
+  for (const Eigen::Vector3d& point : points) {
+    light.requireProbePoint(point, 0.05);
+    ProbeResult probe;
+    probe.point = point;
+    probe.map = light.illuminationMap(point, mapSize);
+    // Spheres must stay clear of the camera: at most a third of their distance from it.
+    probe.radius = std::min(options.sphereRadius, point.norm() / 3.0);
+    insert::Sphere mirror{point, probe.radius, insert::Material::Mirror, 0.8f, probe.map};
+    std::vector<insert::Sphere> spheres = {mirror};
+    const Eigen::Vector3d diffuseCentre = point + sideways(point) * (2.5 * probe.radius);
+    try {
+      light.requireProbePoint(diffuseCentre, 0.05);
+      const cv::Mat diffuseMap = light.illuminationMap(diffuseCentre, cv::Size(128, 64));
+      spheres.push_back({diffuseCentre, probe.radius, insert::Material::Diffuse, 0.8f, diffuseMap});
+    } catch (const Error&) {
+      // No free space beside the mirror sphere: insert it alone.
+    }
+    probe.composite = insert::insertSpheres(result.topLinear, result.depth.depth, spheres);
+    result.probes.push_back(std::move(probe));
+  }
+  end("lighting");
+  return result;
+}
+
+}  // namespace rig::process

@@ -1,0 +1,80 @@
+// The whole processing of one rectified capture pair: depth → envlight → RN-Net → shading →
+// refinement → illumination maps and sphere inserts, with time per stage.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "pipeline/depth/depth_estimation.h"
+#include "pipeline/refine/refine.h"
+#include "pipeline/shading/shading_map.h"
+
+namespace rig::rnnet {
+class Model;
+}
+
+namespace rig::process {
+
+struct Capture {
+  cv::Mat top;        // CV_8UC3 sRGB RGB, W = 2H, the reference camera
+  cv::Mat bottom;     // CV_8UC3 sRGB RGB, same size, rectified (DESIGN.md)
+  cv::Mat topLinear;  // optional CV_32FC3 linear HDR of the top camera (else top is linearised)
+  double baseline = 0.2;
+};
+
+struct ProcessOptions {
+  depth::DepthOptions depth;
+  shading::ShadingOptions shading;
+  refine::RefineOptions refine;
+  // Illumination-map points (top camera frame, metres); empty = chosen automatically in free
+  // space around the camera (see automaticProbes()).
+  std::vector<Eigen::Vector3d> probes;
+  int mapHeight = 0;          // illumination maps mapHeight x 2 mapHeight; 0 = input height
+  double sphereRadius = 0.1;  // inserted spheres, metres (clamped to fit in free space)
+  int threads = 2;
+};
+
+struct StageTime {
+  std::string stage;
+  double seconds = 0;
+};
+
+struct ProbeResult {
+  Eigen::Vector3d point;
+  cv::Mat map;        // CV_32FC3 linear illumination map at the point
+  cv::Mat composite;  // CV_32FC3 linear top image with a mirror and a diffuse sphere inserted
+  double radius = 0;  // radius used for the spheres
+};
+
+struct ProcessResult {
+  depth::DepthResult depth;
+  cv::Mat topLinear;           // CV_32FC3, the light and the refinement's image
+  cv::Mat normal;              // CV_32FC3 unit normals (RN-Net, or from depth without a model)
+  cv::Mat reflectanceCoarse;   // CV_32FC3 linear [0, 1]
+  cv::Mat shadingInitial;      // CV_32FC3 from the near-field light
+  cv::Mat reflectanceRefined;  // CV_32FC3 linear [0, 1]
+  cv::Mat shadingRefined;      // CV_32FC3, image ~ reflectanceRefined * shadingRefined
+  std::vector<ProbeResult> probes;
+  std::vector<StageTime> times;
+  std::vector<double> refineEnergy;
+  shading::ShadingStats shadingStats;
+  std::string normalSource;  // "rnnet int8", "rnnet float" or "depth"
+};
+
+// Called before each stage: its name, its index and the number of stages.
+using Progress = std::function<void(const std::string& stage, int index, int count)>;
+
+// model may be null: normals then come from the depth geometry and the coarse reflectance is
+// image / shading. Throws rig::Error for mismatched or malformed inputs (naming them).
+ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
+                             const ProcessOptions& options, const Progress& progress = {});
+
+// Points for illumination maps when none are given: on the horizon at four yaws (0, 90, 180,
+// 270 degrees), halfway to the scene surface in that direction but at least 0.5 m from the
+// camera where the room allows; points without such room are skipped.
+std::vector<Eigen::Vector3d> automaticProbes(const cv::Mat& depth);
+
+}  // namespace rig::process

@@ -1,0 +1,170 @@
+// `rig process`: the whole pipeline on a top/bottom pair, results folder with manifest and preview.
+#include <ctime>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "pipeline/core/checksum.h"
+#include "pipeline/core/color.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/image_io.h"
+#include "pipeline/process/process.h"
+#include "pipeline/process/result_writer.h"
+#include "pipeline/rnnet/model.h"
+#include "tools/cli/options.h"
+#include "tools/rig/command.h"
+#include "tools/rig/rnnet_inputs.h"
+
+namespace {
+
+std::vector<Eigen::Vector3d> parseProbes(const std::string& text) {
+  std::vector<Eigen::Vector3d> points;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ';');) {
+    std::vector<std::string> parts;
+    std::stringstream coords(item);
+    for (std::string part; std::getline(coords, part, ',');) parts.push_back(part);
+    if (parts.size() != 3) throw rig::cli::UsageError("--probes: '" + item + "' is not x,y,z");
+    Eigen::Vector3d p;
+    for (int k = 0; k < 3; ++k) p[k] = rig::cli::parseNumber(parts[k], "--probes");
+    points.push_back(p);
+  }
+  if (points.empty()) throw rig::cli::UsageError("--probes: no point given");
+  return points;
+}
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text;
+}
+
+cv::Mat readRgb8(const std::string& path) {
+  cv::Mat image = rig::readPng(path);
+  rig::requireEquirect(image, path.c_str());
+  return image;
+}
+
+int runProcess(int argc, char** argv) {
+  rig::cli::Options options(
+      "process",
+      "Runs the whole pipeline on a rectified top/bottom equirect pair: stereo depth, the "
+      "near-field light, RN-Net reflectance and normals, shading, refinement, illumination maps "
+      "and mirror/diffuse sphere inserts at probe points. Writes into DIR (assembled in "
+      "DIR.partial, renamed when complete): depth.exr/png, confidence.exr, points.ply, "
+      "normal.exr/png, reflectance.exr/png (coarse), reflectance_refined.exr/png, "
+      "shading_initial.exr, shading.exr/png (refined), light_<i>.exr/png, insert_<i>.png, "
+      "preview.png (contact sheet of everything) and manifest.json (inputs and checksums, "
+      "parameters, software version, seconds per stage, quality indicators).");
+  options.required("top", "PNG", "top camera equirect, 8-bit sRGB (the reference camera)")
+      .required("bottom", "PNG", "bottom camera equirect, same size, rectified")
+      .required("baseline", "METRES", "distance between the camera centres")
+      .value("hdr", "EXR", "linear HDR version of the top image, used for the lighting")
+      .value("model", "FILE|none",
+             "RN-Net model; default the shipped int8 model; 'none' = normals from depth")
+      .value("matcher", "sgm|sgbm", "stereo matcher", "sgm")
+      .value("probes", "X,Y,Z[;X,Y,Z...]",
+             "illumination-map points in metres, top camera frame (default: 4 around the camera)")
+      .value("map-size", "HxW", "illumination map size (default: the input size)")
+      .value("radius", "METRES", "radius of the inserted spheres", "0.1")
+      .value("threads", "N", "worker threads", "2")
+      .flag("overwrite", "replace DIR if it exists")
+      .flag("quiet", "no progress on stderr")
+      .required("out", "DIR", "results folder");
+  if (!options.parse(argc, argv)) return 0;
+
+  rig::process::ProcessOptions settings;
+  const std::string matcher = options.text("matcher");
+  if (matcher == "sgm") {
+    settings.depth.matcher = rig::depth::Matcher::Sgm;
+  } else if (matcher == "sgbm") {
+    settings.depth.matcher = rig::depth::Matcher::Sgbm;
+  } else {
+    throw rig::cli::UsageError("--matcher: '" + matcher + "' is neither sgm nor sgbm");
+  }
+  const long threads = options.integer("threads");
+  if (threads < 1 || threads > 64) throw rig::cli::UsageError("--threads must be 1..64");
+  settings.threads = static_cast<int>(threads);
+  settings.sphereRadius = options.positive("radius");
+  if (options.has("probes")) settings.probes = parseProbes(options.text("probes"));
+  if (options.has("map-size")) settings.mapHeight = options.equirectSize("map-size").height;
+
+  rig::process::Capture capture;
+  capture.baseline = options.positive("baseline");
+  capture.top = readRgb8(options.text("top"));
+  capture.bottom = readRgb8(options.text("bottom"));
+  if (capture.top.size() != capture.bottom.size()) {
+    throw rig::Error(options.text("bottom") + ": " + std::to_string(capture.bottom.cols) + "x" +
+                     std::to_string(capture.bottom.rows) + " but " + options.text("top") + " is " +
+                     std::to_string(capture.top.cols) + "x" + std::to_string(capture.top.rows));
+  }
+  if (options.has("hdr")) {
+    capture.topLinear = rig::readLinearRgb(options.text("hdr"));
+    if (capture.topLinear.size() != capture.top.size()) {
+      throw rig::Error(options.text("hdr") + ": not the size of " + options.text("top"));
+    }
+  }
+
+  std::optional<rig::rnnet::Model> model;
+  std::string modelPath = options.has("model") ? options.text("model") : "";
+  if (modelPath != "none") {
+    if (modelPath.empty()) modelPath = rig::cli::findShippedModel(rig::cli::kShippedInt8Model);
+    model.emplace(rig::rnnet::Model::load(modelPath));
+    if (capture.top.rows % model->inputDivisor() != 0) {
+      throw rig::Error(options.text("top") + ": height " + std::to_string(capture.top.rows) +
+                       " is not a multiple of " + std::to_string(model->inputDivisor()) +
+                       ", which " + modelPath + " needs (or pass --model none)");
+    }
+  }
+
+  const bool quiet = options.flagSet("quiet");
+  const auto progress = [quiet](const std::string& stage, int index, int count) {
+    if (!quiet) std::cerr << "rig process: [" << index + 1 << "/" << count << "] " << stage << "\n";
+  };
+  const rig::process::ProcessResult result =
+      rig::process::processCapture(capture, model ? &*model : nullptr, settings, progress);
+
+  rig::process::WriteOptions write;
+  write.overwrite = options.flagSet("overwrite");
+  nlohmann::json inputs = {
+      {"top", {{"path", options.text("top")}, {"sha256", rig::sha256OfFile(options.text("top"))}}},
+      {"bottom",
+       {{"path", options.text("bottom")}, {"sha256", rig::sha256OfFile(options.text("bottom"))}}},
+  };
+  if (options.has("hdr")) {
+    inputs["hdr"] = {{"path", options.text("hdr")},
+                     {"sha256", rig::sha256OfFile(options.text("hdr"))}};
+  }
+  if (model) inputs["model"] = {{"path", modelPath}, {"sha256", rig::sha256OfFile(modelPath)}};
+  write.manifest = {
+      {"format", "rig-process-result"},
+      {"format_version", 1},
+      {"software", {{"name", "rig"}, {"version", RIG_VERSION}}},
+      {"created_utc", utcNow()},
+      {"size", {{"width", capture.top.cols}, {"height", capture.top.rows}}},
+      {"inputs", inputs},
+      {"parameters",
+       {{"baseline_m", capture.baseline},
+        {"matcher", matcher},
+        {"threads", settings.threads},
+        {"sphere_radius_m", settings.sphereRadius},
+        {"map_height", settings.mapHeight > 0 ? settings.mapHeight : capture.top.rows},
+        {"refine",
+         {{"lambda_reflectance", settings.refine.lambdaReflectance},
+          {"lambda_shading", settings.refine.lambdaShading},
+          {"pull", settings.refine.pull},
+          {"outer_iterations", settings.refine.outerIterations}}}}},
+  };
+  if (!quiet) std::cerr << "rig process: writing " << options.text("out") << "\n";
+  const nlohmann::json manifest =
+      rig::process::writeProcessResult(result, options.text("out"), write);
+  std::cout << "rig process: wrote " << options.text("out") << " (preview: " << options.text("out")
+            << "/preview.png, " << manifest["seconds"]["total"].get<double>() << " s)\n";
+  return 0;
+}
+
+}  // namespace
+
+RIG_COMMAND("process", "the whole pipeline on a top/bottom pair: depth, lighting, reflectance",
+            runProcess);
