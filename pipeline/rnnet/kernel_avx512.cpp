@@ -33,7 +33,9 @@ void packVnni(const int8_t* w, int cout, int depth, PackedWeights& out) {
   out.lanesPerPixel = cout <= 4 ? 4 : cout <= 8 ? 8 : 0;
   const int blocks = (cout + kLanes - 1) / kLanes;
   const int groups = out.paddedDepth / 4;
-  out.bytes.assign(static_cast<size_t>(blocks) * groups * kLanes * 4, 0);
+  const size_t pairedBytes =
+      out.lanesPerPixel == 8 ? static_cast<size_t>((groups + 1) / 2) * 64 : 0;
+  out.bytes.assign(static_cast<size_t>(blocks) * groups * kLanes * 4 + pairedBytes, 0);
   out.rowSum.assign(cout, 0);
   for (int o = 0; o < cout; ++o)
     for (int k = 0; k < depth; ++k) {
@@ -42,6 +44,14 @@ void packVnni(const int8_t* w, int cout, int depth, PackedWeights& out) {
       if (out.lanesPerPixel) {
         for (int lane = o; lane < kLanes; lane += out.lanesPerPixel)
           out.bytes[((static_cast<size_t>(k / 4)) * kLanes + lane) * 4 + k % 4] = v;
+        if (out.lanesPerPixel == 8) {
+          // Second layout, after the first: pairs of groups (2t, 2t + 1) per 64 bytes, lane
+          // 2c + (g % 2) holding channel c of group g (see pairedTile).
+          const size_t pairedBase = static_cast<size_t>(groups) * 64;
+          const int g = k / 4;
+          out.bytes[pairedBase + (static_cast<size_t>(g / 2) * kLanes + 2 * o + g % 2) * 4 +
+                    k % 4] = v;
+        }
         continue;
       }
       const size_t at =
@@ -157,7 +167,47 @@ inline void sharedTile(const PatchSource& src, int pixel0, int valid, const Pack
   }
 }
 
+// 5-8 output channels and runs of whole 8-byte pairs of groups: one pixel per register,
+// lanes 2c and 2c + 1 summing channel c over even and odd groups, so the eight bytes of a
+// pair of groups enter with a single 64-bit broadcast (no lane shuffling); the two halves
+// of each channel are added at the end.
+template <int Rows>
+inline void pairedTile(const PatchSource& src, int pixel0, int valid, const PackedWeights& w,
+                       int32_t* acc) {
+  const int pairsPerRun = src.run / 8;
+  const int groups = w.paddedDepth / 4;
+  const int8_t* paired = w.bytes.data() + static_cast<size_t>(groups) * 64;
+  __m512i sum[Rows];
+  for (int r = 0; r < Rows; ++r) sum[r] = _mm512_setzero_si512();
+  const uint8_t* pixel = src.base + static_cast<size_t>(pixel0) * src.pixelStride;
+  int t = 0;
+  for (int kr = 0; kr < src.kRows; ++kr) {
+    const uint8_t* run = pixel + kr * src.rowStride;
+    for (int j = 0; j < pairsPerRun; ++j, ++t) {
+      const __m512i wv = _mm512_loadu_si512(paired + static_cast<size_t>(t) * 64);
+      for (int r = 0; r < Rows; ++r) {
+        int64_t eight;
+        std::memcpy(&eight, run + static_cast<size_t>(r) * src.pixelStride + 8 * j, 8);
+        sum[r] = _mm512_dpbusd_epi32(sum[r], _mm512_set1_epi64(eight), wv);
+      }
+    }
+  }
+  const __mmask16 keep = static_cast<__mmask16>(0x5555u & ((1u << (2 * w.cout)) - 1));
+  for (int r = 0; r < Rows && r < valid; ++r) {
+    const __m512i total = _mm512_add_epi32(sum[r], _mm512_srli_epi64(sum[r], 32));
+    _mm512_mask_compressstoreu_epi32(acc + static_cast<size_t>(pixel0 + r) * w.cout, keep, total);
+  }
+}
+
 void runShared(const PatchSource& src, int pixels, const PackedWeights& w, int32_t* acc) {
+  if (w.lanesPerPixel == 8 && src.run % 8 == 0) {
+    constexpr int kPairedRows = 12;
+    int p = 0;
+    for (; p + kPairedRows <= pixels; p += kPairedRows)
+      pairedTile<kPairedRows>(src, p, kPairedRows, w, acc);
+    for (; p < pixels; ++p) pairedTile<1>(src, p, 1, w, acc);
+    return;
+  }
   constexpr int kRows = 12;
   const int perVector = kLanes / w.lanesPerPixel;
   int p = 0;
