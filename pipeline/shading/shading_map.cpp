@@ -237,22 +237,54 @@ cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
     }
   });
 
-  std::vector<cv::Point> fallback;
+  // Fallback pixels (along depth edges, on small objects) share one probe per fine cell of
+  // fallbackCell pixels: its SH, evaluated at each pixel's own normal.
+  const int cell = options.fallbackCell > 0 ? options.fallbackCell : std::max(1, spacing / 4);
+  const int cellsPerRow = (w + cell - 1) / cell;
+  std::vector<std::pair<int, cv::Point>> fallback;  // (fine cell, pixel), grouped by cell
   for (int v = 0; v < h; ++v) {
-    for (int u : fallbackColumns[v]) fallback.emplace_back(u, v);
+    for (int u : fallbackColumns[v])
+      fallback.emplace_back((v / cell) * cellsPerRow + u / cell, cv::Point(u, v));
   }
-  parallelRanges(static_cast<int>(fallback.size()), threads, 16, [&](int begin, int end) {
+  std::stable_sort(fallback.begin(), fallback.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<size_t> groupStart;
+  for (size_t i = 0; i < fallback.size(); ++i) {
+    if (i == 0 || fallback[i].first != fallback[i - 1].first) groupStart.push_back(i);
+  }
+  groupStart.push_back(fallback.size());
+  const auto normalAt = [&](cv::Point at) {
+    const cv::Vec3f& n = normals.at<cv::Vec3f>(at);
+    return Eigen::Vector3f(Eigen::Vector3f(n[0], n[1], n[2]).normalized());
+  };
+  const int groups = static_cast<int>(groupStart.size()) - 1;
+  parallelRanges(groups, threads, 8, [&](int begin, int end) {
     thread_local cv::Mat map;
-    for (int i = begin; i < end; ++i) {
-      const cv::Point at = fallback[i];
-      const cv::Vec3f& p = points.at<cv::Vec3f>(at);
-      const cv::Vec3f& n = normals.at<cv::Vec3f>(at);
-      const Eigen::Vector3f normal = Eigen::Vector3f(n[0], n[1], n[2]).normalized();
+    for (int g = begin; g < end; ++g) {
+      // The group's pixel nearest its cell centre carries the probe.
+      const int key = fallback[groupStart[g]].first;
+      const float cu = (key % cellsPerRow) * cell + 0.5f * (cell - 1);
+      const float cv = (key / cellsPerRow) * cell + 0.5f * (cell - 1);
+      cv::Point best = fallback[groupStart[g]].second;
+      float bestDistance = 1e30f;
+      for (size_t i = groupStart[g]; i < groupStart[g + 1]; ++i) {
+        const cv::Point at = fallback[i].second;
+        const float distance = (at.x - cu) * (at.x - cu) + (at.y - cv) * (at.y - cv);
+        if (distance < bestDistance) {
+          bestDistance = distance;
+          best = at;
+        }
+      }
+      const cv::Vec3f& p = points.at<cv::Vec3f>(best);
       light.illuminationMap(
-          probePoint(light, Eigen::Vector3f(p[0], p[1], p[2]), normal, options.probeOffset),
+          probePoint(light, Eigen::Vector3f(p[0], p[1], p[2]), normalAt(best), options.probeOffset),
           mapSize, map);
-      const Eigen::Vector3f s = shShading(project(map), normal);
-      shading.at<cv::Vec3f>(at) = cv::Vec3f(s.x(), s.y(), s.z());
+      const ShRadiance sh = project(map);
+      for (size_t i = groupStart[g]; i < groupStart[g + 1]; ++i) {
+        const cv::Point at = fallback[i].second;
+        const Eigen::Vector3f s = shShading(sh, normalAt(at));
+        shading.at<cv::Vec3f>(at) = cv::Vec3f(s.x(), s.y(), s.z());
+      }
     }
   });
 
@@ -260,6 +292,7 @@ cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
     stats->probes = static_cast<int>(
         std::count_if(probes.begin(), probes.end(), [](const Probe& p) { return p.valid; }));
     stats->fallbackPixels = static_cast<int>(fallback.size());
+    stats->fallbackProbes = groups;
     stats->lightCount = static_cast<int>(light.lightCount());
   }
   return shading;

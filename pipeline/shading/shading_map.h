@@ -12,7 +12,8 @@ namespace rig::shading {
 // are computed only at a grid of probe pixels, from a block-averaged copy of the point cloud,
 // projected to order-2 SH; every pixel blends the SH of its four surrounding probes, weighted by
 // image distance and by how far the pixel lies from each probe's tangent plane, and evaluates
-// the blend at its own normal. A pixel on no surrounding probe's surface gets its own map.
+// the blend at its own normal. A pixel on no surrounding probe's surface uses a probe of its own
+// fine cell.
 struct ShadingOptions {
   // Pixels between probes along both axes; 0 = height / 32 (16 at 512x1024), which keeps the
   // probe density per solid angle, and the measured error, the same at every image size.
@@ -24,13 +25,15 @@ struct ShadingOptions {
                                  // coarse texel should show, not its one nearest light)
   float probeOffset = 0.01f;     // probe lifted off its surface by this share of its depth
   float planeTolerance = 0.02f;  // plane distance, as a share of depth, of weight e^-1
-  float fallbackWeight = 0.1f;   // below this best plane weight a pixel gets its own probe
+  float fallbackWeight = 0.1f;   // below this best plane weight a pixel is a fallback pixel
+  int fallbackCell = 0;  // fallback pixels share one probe per cell this wide; 0 = spacing / 4
   int threads = 2;
 };
 
 struct ShadingStats {
   int probes = 0;          // grid probes evaluated
-  int fallbackPixels = 0;  // pixels that got their own probe
+  int fallbackPixels = 0;  // pixels no grid probe represents
+  int fallbackProbes = 0;  // probes computed for them
   int lightCount = 0;      // lights in the block-averaged cloud
 };
 

@@ -66,6 +66,7 @@ void BM_ShadingMap(benchmark::State& state) {
   }
   state.counters["probes"] = stats.probes;
   state.counters["fallback_px"] = stats.fallbackPixels;
+  state.counters["fallback_probes"] = stats.fallbackProbes;
 }
 BENCHMARK(BM_ShadingMap)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -76,6 +77,9 @@ void BM_ExactShadingPerPixel(benchmark::State& state) {
   const cv::Mat points = rig::pointMapFromDepth(c.depth);
   const int h = static_cast<int>(state.range(0));
   std::mt19937 random(1);
+  // The per-size direction table is built on the first call; keep it out of the timing.
+  benchmark::DoNotOptimize(rig::shading::exactShading(
+      light, Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(0, 0, -1), cv::Size(2 * h, h)));
   for (auto _ : state) {
     int u, v;
     do {
