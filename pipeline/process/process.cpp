@@ -118,6 +118,10 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   begin("envlight");
   result.topLinear = capture.topLinear.empty() ? srgbToLinear(capture.top) : capture.topLinear;
   const envlight::NearFieldLight light(result.topLinear, result.depth.depth);
+  // Probe points are checked here, before the expensive stages, so a bad one fails fast.
+  const std::vector<Eigen::Vector3d> points =
+      options.probes.empty() ? automaticProbes(result.depth.depth) : options.probes;
+  for (const Eigen::Vector3d& point : points) light.requireProbePoint(point, 0.05);
   end("envlight");
 
   begin("rnnet");
@@ -160,10 +164,7 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   begin("lighting");
   const int mapHeight = options.mapHeight > 0 ? options.mapHeight : capture.top.rows;
   const cv::Size mapSize(2 * mapHeight, mapHeight);
-  const std::vector<Eigen::Vector3d> points =
-      options.probes.empty() ? automaticProbes(result.depth.depth) : options.probes;
   for (const Eigen::Vector3d& point : points) {
-    light.requireProbePoint(point, 0.05);
     ProbeResult probe;
     probe.point = point;
     probe.map = light.illuminationMap(point, mapSize);

@@ -1,6 +1,8 @@
 // Writing a processed capture to a results folder.
 #include "pipeline/process/result_writer.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -127,6 +129,21 @@ void writeAll(const ProcessResult& result, const fs::path& dir, nlohmann::json& 
 }
 
 }  // namespace
+
+void checkResultDirectory(const std::string& dirPath, bool overwrite) {
+  const fs::path dir = fs::path(dirPath).lexically_normal();
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !overwrite) {
+    throw Error(dir.string() + ": already exists (choose another --out or pass --overwrite)");
+  }
+  fs::path parent = dir.parent_path();
+  if (parent.empty()) parent = ".";
+  if (!fs::is_directory(parent, ec))
+    throw Error(dir.string() + ": folder " + parent.string() + " does not exist");
+  if (::access(parent.c_str(), W_OK) != 0) {
+    throw Error(dir.string() + ": folder " + parent.string() + " is not writable");
+  }
+}
 
 nlohmann::json writeProcessResult(const ProcessResult& result, const std::string& dirPath,
                                   const WriteOptions& options) {

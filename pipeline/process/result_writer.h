@@ -15,6 +15,10 @@ struct WriteOptions {
   nlohmann::json manifest = nlohmann::json::object();
 };
 
+// Throws rig::Error naming `dir` when writeProcessResult() would certainly refuse it: it exists
+// without overwrite, or its parent folder is missing or not writable. Called before processing.
+void checkResultDirectory(const std::string& dir, bool overwrite);
+
 // Writes every output of `result` into `dir`. Throws rig::Error naming the path when `dir`
 // exists (without overwrite) or anything cannot be written; DIR.partial is then removed and no
 // `dir` is left behind. Returns the manifest that was written.

@@ -90,6 +90,7 @@ int runProcess(int argc, char** argv) {
   if (options.has("probes")) settings.probes = parseProbes(options.text("probes"));
   if (options.has("map-size")) settings.mapHeight = options.equirectSize("map-size").height;
 
+  rig::process::checkResultDirectory(options.text("out"), options.flagSet("overwrite"));
   rig::process::Capture capture;
   capture.baseline = options.positive("baseline");
   capture.top = readRgb8(options.text("top"));

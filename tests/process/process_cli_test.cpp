@@ -1,0 +1,104 @@
+// Tests of the `rig process` command line: a complete, verifiable results folder or nothing.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/checksum.h"
+#include "pipeline/core/image_io.h"
+#include "tests/support/rig_cli.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using rig::testing::lineCount;
+using rig::testing::runRig;
+
+class ProcessCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("rig_process_cli_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    const auto synth = runRig("synth --seed 4 --size 128x256 --out " + (root_ / "room").string());
+    ASSERT_EQ(synth.exitCode, 0) << synth.output;
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+  void SetUp() override {
+    if (!fs::exists(rig::testing::rigBinary())) GTEST_SKIP() << "rig is not built";
+  }
+  static std::string room(const std::string& name) { return (root_ / "room" / name).string(); }
+  static std::string pairArgs() {
+    return "--top " + room("top.png") + " --bottom " + room("bottom.png") + " --baseline 0.2";
+  }
+  static fs::path root_;
+};
+fs::path ProcessCli::root_;
+
+TEST_F(ProcessCli, WritesACompleteFolderWhoseChecksumsVerify) {
+  const fs::path out = root_ / "result";
+  const auto run = runRig("process " + pairArgs() + " --hdr " + room("top.exr") +
+                          " --model none --out " + out.string());
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NE(run.output.find("[1/6] depth"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  std::ifstream in(out / "manifest.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  for (const char* name :
+       {"depth.exr", "depth.png", "confidence.exr", "points.ply", "normal.exr", "normal.png",
+        "reflectance.exr", "reflectance.png", "reflectance_refined.exr", "reflectance_refined.png",
+        "shading.exr", "shading.png", "preview.png", "light_0.exr", "insert_0.png"}) {
+    ASSERT_TRUE(manifest["files"].contains(name)) << name;
+    EXPECT_EQ(manifest["files"][name].get<std::string>(), rig::sha256OfFile((out / name).string()))
+        << name;
+  }
+  EXPECT_EQ(manifest["inputs"]["top"]["sha256"].get<std::string>(),
+            rig::sha256OfFile(room("top.png")));
+  EXPECT_GT(manifest["quality"]["depth_valid_share"].get<double>(), 0.9);
+  EXPECT_GT(manifest["seconds"]["total"].get<double>(), 0.0);
+  EXPECT_EQ(rig::readExr((out / "depth.exr").string()).size(), cv::Size(256, 128));
+
+  // A second run into the same folder is refused unless asked to overwrite.
+  const auto again =
+      runRig("process " + pairArgs() + " --model none --quiet --out " + out.string());
+  EXPECT_EQ(again.exitCode, 1);
+  EXPECT_EQ(lineCount(again.output), 1u) << again.output;
+  EXPECT_NE(again.output.find("already exists"), std::string::npos);
+  const auto overwrite =
+      runRig("process " + pairArgs() + " --model none --quiet --overwrite --out " + out.string());
+  EXPECT_EQ(overwrite.exitCode, 0) << overwrite.output;
+  EXPECT_EQ(lineCount(overwrite.output), 1u) << "--quiet prints only the result line";
+}
+
+TEST_F(ProcessCli, BadInputGivesOneLineAndNoFolder) {
+  const fs::path out = root_ / "bad";
+  // Bottom of another size.
+  cv::Mat small(64, 128, CV_8UC3, cv::Scalar::all(90));
+  const std::string smallPath = (root_ / "small.png").string();
+  rig::writePng(smallPath, small);
+  auto run = runRig("process --top " + room("top.png") + " --bottom " + smallPath +
+                    " --baseline 0.2 --model none --out " + out.string());
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(lineCount(run.output), 1u) << run.output;
+  EXPECT_NE(run.output.find("small.png"), std::string::npos) << run.output;
+  // A bad number, a missing file, a model file that does not load.
+  run = runRig("process " + pairArgs() + " --baseline -1 --model none --out " + out.string());
+  EXPECT_EQ(run.exitCode, 2) << run.output;
+  run = runRig("process --top " + room("nope.png") + " --bottom " + room("bottom.png") +
+               " --baseline 0.2 --model none --out " + out.string());
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_NE(run.output.find("nope.png"), std::string::npos) << run.output;
+  run =
+      runRig("process " + pairArgs() + " --model " + room("scene.json") + " --out " + out.string());
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(lineCount(run.output), 1u) << run.output;
+  // An output folder that cannot be created.
+  run = runRig("process " + pairArgs() + " --model none --quiet --out /proc/rig-results");
+  EXPECT_EQ(run.exitCode, 1) << run.output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+}
+
+}  // namespace

@@ -1,0 +1,3 @@
+# rig_test_support: helpers shared by test suites (running the `rig` binary).
+add_library(rig_test_support rig_cli.cpp)
+target_compile_definitions(rig_test_support PRIVATE RIG_BINARY_DIR="${CMAKE_BINARY_DIR}")

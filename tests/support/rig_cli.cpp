@@ -1,0 +1,33 @@
+// Running the built `rig` binary from tests.
+#include "tests/support/rig_cli.h"
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+
+namespace rig::testing {
+
+std::string rigBinary() {
+  return std::string(RIG_BINARY_DIR) + "/tools/rig/rig";
+}
+
+RigRun runRig(const std::string& arguments) {
+  RigRun run;
+  FILE* pipe = ::popen((rigBinary() + " " + arguments + " 2>&1").c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 512> buffer;
+  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) {
+    run.output.append(buffer.data(), n);
+  }
+  const int status = ::pclose(pipe);
+  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+size_t lineCount(const std::string& text) {
+  return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+}  // namespace rig::testing

@@ -1,0 +1,20 @@
+// Running the built `rig` binary from tests: exit code and combined output of one invocation.
+#pragma once
+
+#include <string>
+
+namespace rig::testing {
+
+struct RigRun {
+  int exitCode = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// The `rig` binary of this build tree.
+std::string rigBinary();
+// Runs `rig <arguments>` through the shell (arguments are passed as written).
+RigRun runRig(const std::string& arguments);
+// Number of lines in `text` (a one-line error has exactly one).
+size_t lineCount(const std::string& text);
+
+}  // namespace rig::testing
