@@ -4,7 +4,11 @@
 #include <algorithm>
 #include <cstring>
 
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
+#include "pipeline/rnnet/depth_normals.h"
 #include "pipeline/rnnet/model_file.h"
 #include "pipeline/rnnet/ops.h"
 
@@ -159,10 +163,20 @@ void Model::recycle(std::pair<Tensor, Tensor>&& outputs) const {
   recycler_->give(std::move(outputs.second));
 }
 
+bool predictsSrgbReflectance(const Graph& graph) {
+  const auto config = nlohmann::json::parse(graph.configJson, nullptr, false);
+  return config.is_object() && config.value("reflectance", std::string()) == "srgb";
+}
+
 Prediction Model::run(const cv::Mat& rgb, const cv::Mat& depth, const RunOptions& options) const {
-  auto outputs = runTensor(makeInputTensor(rgb, depth), options);
+  auto outputs = runTensor(makeNetworkInput(rgb, depth, graph_.inputChannels), options);
   Prediction p{toMat(outputs.first), toMat(outputs.second)};
   recycle(std::move(outputs));
+  if (predictsSrgbReflectance(graph_)) {
+    p.reflectance.forEach<cv::Vec3f>([](cv::Vec3f& value, const int*) {
+      for (int c = 0; c < 3; ++c) value[c] = srgbToLinear(std::clamp(value[c], 0.f, 1.f));
+    });
+  }
   return p;
 }
 

@@ -43,7 +43,9 @@ class Model {
   int inputDivisor() const { return divisor_; }
 
   // rgb: CV_32FC3 (linear or sRGB, as the net was trained), depth: CV_32F metres, same size,
-  // W = 2H, both divisible by inputDivisor(). Throws rig::Error otherwise.
+  // W = 2H, both divisible by inputDivisor(). Throws rig::Error otherwise. The input tensor has
+  // the channels the graph expects (makeNetworkInput); the reflectance returned is linear
+  // whatever space the net predicts (predictsSrgbReflectance).
   Prediction run(const cv::Mat& rgb, const cv::Mat& depth, const RunOptions& options = {}) const;
 
   // The same on an NHWC float input tensor; returns {reflectance, normal} tensors.
@@ -69,6 +71,9 @@ class Model {
   mutable std::unique_ptr<ThreadPool> pool_;
   mutable std::unique_ptr<TensorRecycler> recycler_;
 };
+
+// True when the graph's exporter recorded that the net predicts sRGB-encoded reflectance.
+bool predictsSrgbReflectance(const Graph& graph);
 
 // Packs RGB + depth into the 4-channel NHWC input tensor.
 Tensor makeInputTensor(const cv::Mat& rgb, const cv::Mat& depth);

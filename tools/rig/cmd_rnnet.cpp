@@ -3,8 +3,6 @@
 #include <filesystem>
 #include <iostream>
 
-#include <nlohmann/json.hpp>
-
 #include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
@@ -16,19 +14,6 @@
 #include "tools/rig/rnnet_inputs.h"
 
 namespace {
-
-// The shipped nets predict sRGB-encoded reflectance (the space `rig eval` scores in); older or
-// foreign graphs without that note in their config are taken as linear.
-bool predictsSrgbReflectance(const rig::rnnet::Graph& graph) {
-  const auto config = nlohmann::json::parse(graph.configJson, nullptr, false);
-  return config.is_object() && config.value("reflectance", std::string()) == "srgb";
-}
-
-cv::Mat toPng8(const cv::Mat& unitFloat) {
-  cv::Mat out;
-  unitFloat.convertTo(out, CV_8UC3, 255.0);  // saturating, rounds to nearest
-  return out;
-}
 
 int runRnnet(int argc, char** argv) {
   rig::cli::Options options(
@@ -48,10 +33,10 @@ int runRnnet(int argc, char** argv) {
   const long threads = options.integer("threads");
   if (threads < 1 || threads > 256) throw rig::cli::UsageError("--threads must be 1..256");
   const std::string modelPath =
-      options.has("model") ? options.text("model")
-                           : rig::cli::findShippedModel(options.flagSet("float")
-                                                            ? rig::cli::kShippedFloatModel
-                                                            : rig::cli::kShippedInt8Model);
+      options.has("model")
+          ? options.text("model")
+          : rig::cli::findShippedModel(options.flagSet("float") ? rig::cli::kShippedFloatModel
+                                                                : rig::cli::kShippedInt8Model);
   const rig::rnnet::Model model = rig::rnnet::Model::load(modelPath);
   const rig::cli::RnnetInputs in =
       rig::cli::loadRnnetInputs(options.text("top"), options.text("depth"));
@@ -64,28 +49,16 @@ int runRnnet(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   rig::rnnet::RunOptions run;
   run.threads = static_cast<int>(threads);
-  auto [reflectance, normal] = model.runTensor(
-      rig::rnnet::makeNetworkInput(in.srgb, in.depth, model.graph().inputChannels), run);
+  const rig::rnnet::Prediction prediction = model.run(in.srgb, in.depth, run);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  cv::Mat r(reflectance.height, reflectance.width, CV_32FC3, reflectance.f.data());
-  cv::Mat n(normal.height, normal.width, CV_32FC3, normal.f.data());
 
   const std::filesystem::path out(options.text("out"));
   std::filesystem::create_directories(out);
-  cv::Mat linear = r.clone(), srgb = r.clone();
-  if (predictsSrgbReflectance(model.graph()))
-    linear.forEach<cv::Vec3f>([](cv::Vec3f& v, const int*) {
-      for (int c = 0; c < 3; ++c) v[c] = rig::srgbToLinear(v[c]);
-    });
-  else
-    srgb.forEach<cv::Vec3f>([](cv::Vec3f& v, const int*) {
-      for (int c = 0; c < 3; ++c) v[c] = rig::linearToSrgb(v[c]);
-    });
-  rig::writeExr((out / "reflectance.exr").string(), linear);
-  rig::writePng((out / "reflectance.png").string(), toPng8(srgb));
-  rig::writeExr((out / "normal.exr").string(), n);
-  rig::writePng((out / "normal.png").string(), rig::encodeNormalPng(n));
+  rig::writeExr((out / "reflectance.exr").string(), prediction.reflectance);
+  rig::writePng((out / "reflectance.png").string(), rig::linearToSrgb8(prediction.reflectance));
+  rig::writeExr((out / "normal.exr").string(), prediction.normal);
+  rig::writePng((out / "normal.png").string(), rig::encodeNormalPng(prediction.normal));
   std::cout << "rig rnnet: wrote " << out.string() << " (" << (model.isInt8() ? "int8" : "float")
             << " model " << modelPath << ", " << in.srgb.cols << "x" << in.srgb.rows << ", "
             << seconds << " s)\n";
