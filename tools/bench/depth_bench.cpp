@@ -62,13 +62,38 @@ void BM_StereoSgbm(benchmark::State& state) {
   runMatcher(state, rig::depth::Matcher::Sgbm);
 }
 
-// Interleaved so the two matchers of one size run back to back under the same machine load.
-BENCHMARK(BM_OurSgm)->Args({512, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_StereoSgbm)->Args({512, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_OurSgm)->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_StereoSgbm)->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_OurSgm)->Args({512, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_StereoSgbm)->Args({512, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Interleaved so the two matchers of one size run back to back under the same machine load;
+// CPU time is that of the whole process (all worker threads), wall time is the real time.
+BENCHMARK(BM_OurSgm)
+    ->Args({512, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_StereoSgbm)
+    ->Args({512, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_OurSgm)
+    ->Args({256, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_StereoSgbm)
+    ->Args({256, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_OurSgm)
+    ->Args({512, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_StereoSgbm)
+    ->Args({512, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 
