@@ -129,7 +129,8 @@ TEST(SynthConsistency, OneSamplePerPixelMakesTheProductExact) {
             1e-6 * cv::norm(r.top.radiance, cv::NORM_INF));
 }
 
-TEST(SynthGroundTruth, DepthPositiveNormalsUnitAndFacingTheCamera) {
+// (One test per shared scene render: ctest runs every test in its own process.)
+TEST(SynthGroundTruth, DepthPositiveNormalsUnitFacingTheCameraFloorAndCeilingAtRoomHeights) {
   const SynthResult& r = testing::sharedScene();
   const Equirect grid = Equirect::of(r.top.depth);
   int bad = 0;
@@ -145,14 +146,9 @@ TEST(SynthGroundTruth, DepthPositiveNormalsUnitAndFacingTheCamera) {
     }
   }
   EXPECT_EQ(bad, 0);
-}
-
-TEST(SynthGroundTruth, FloorAndCeilingDepthMatchTheRoomHeights) {
   // Straight down from the top camera is the floor (nothing is placed under the rig), straight
   // up the ceiling unless a ceiling light hangs there.
-  const SynthResult& r = testing::sharedScene();
   const int last = r.top.depth.rows - 1;
-  const Equirect grid = Equirect::of(r.top.depth);
   const double down = r.top.depth.at<float>(last, 0) * grid.direction(0, last).y();
   EXPECT_LE(down, r.scene->room.floorY + 1e-3);
   EXPECT_GE(down, r.scene->room.floorY - 0.01);  // a rug may lie under the rig
@@ -161,15 +157,11 @@ TEST(SynthGroundTruth, FloorAndCeilingDepthMatchTheRoomHeights) {
   EXPECT_GE(up, r.scene->room.ceilingY - 1e-3);
 }
 
-TEST(SynthProbe, ProbeAtTheTopCameraEqualsTheTopImage) {
+TEST(SynthProbe, ProbeAtTheTopCameraEqualsTheTopImageAndBadProbesAreRefused) {
   const SynthResult& r = testing::sharedScene();
   ASSERT_EQ(r.probes.size(), 1u);
   EXPECT_EQ(r.probes[0].size(), r.top.radiance.size());
   EXPECT_EQ(cv::norm(r.probes[0], r.top.radiance, cv::NORM_INF), 0.0);
-}
-
-TEST(SynthProbe, ProbeInsideAnObjectOrOutsideTheRoomIsRefused) {
-  const SynthResult& r = testing::sharedScene();
   // A point inside a piece of furniture: the centre of the first solid non-shell box.
   Eigen::Vector3d inside = Eigen::Vector3d::Zero();
   for (const Primitive& p : r.scene->primitives) {

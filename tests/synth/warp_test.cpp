@@ -15,7 +15,7 @@ namespace {
 using testing::warpBottomOntoTop;
 using testing::WarpScore;
 
-TEST(SynthWarp, BottomWarpedThroughDepthReproducesTop) {
+TEST(SynthWarp, BottomWarpedThroughDepthReproducesTopAndZeroBaselineDoesNot) {
   const SynthResult& r = testing::sharedScene();
   const WarpScore score = warpBottomOntoTop(r, testing::kBaseline);
   RecordProperty("mean_abs_error_8bit", std::to_string(score.meanAbs));
@@ -23,14 +23,9 @@ TEST(SynthWarp, BottomWarpedThroughDepthReproducesTop) {
             << "% visible pixels\n";
   EXPECT_LT(score.meanAbs, 2.0);
   EXPECT_GT(score.visibleShare, 0.8);
-}
-
-TEST(SynthWarp, WrongBaselineIsDetected) {
-  // The same warp with no baseline must be clearly worse, or the test above proves nothing.
-  const SynthResult& r = testing::sharedScene();
-  const WarpScore right = warpBottomOntoTop(r, testing::kBaseline);
+  // The same warp with no baseline must be clearly worse, or the check above proves nothing.
   const WarpScore wrong = warpBottomOntoTop(r, 0.0);
-  EXPECT_GT(wrong.meanAbs, 1.5 * right.meanAbs);
+  EXPECT_GT(wrong.meanAbs, 1.5 * score.meanAbs);
 }
 
 }  // namespace
