@@ -8,7 +8,9 @@ build=build
 flags=(-DRIG_WERROR=ON)
 if [ "${1:-}" = "--sanitize" ]; then
   build=build-sanitize
-  flags+=(-DRIG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIG_BUILD_BENCHMARKS=OFF)
+  # -Werror stays on the normal build only: with ASan instrumentation GCC 12 raises false
+  # maybe-uninitialized warnings inside libstdc++ (std::regex), which are not our code's.
+  flags=(-DRIG_WERROR=OFF -DRIG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIG_BUILD_BENCHMARKS=OFF)
 fi
 cmake -S . -B "$build" -G Ninja "${flags[@]}" >/dev/null
 cmake --build "$build" -j "$(nproc)"
