@@ -1,0 +1,120 @@
+// `rig rnnet` from the command line: outputs with the shipped model, one-line errors for bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "pipeline/core/image_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kRig = std::string(RIG_BINARY_DIR) + "/tools/rig/rig";
+const fs::path kInt8Model = fs::path(RIG_MODELS_DIR) / "rnnet-v1-int8.rnm";
+
+struct RigRun {
+  int exitCode = -1;
+  std::string output;
+};
+
+RigRun runRig(const std::string& arguments) {
+  RigRun run;
+  FILE* pipe = ::popen((kRig + " " + arguments + " 2>&1").c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 512> buffer;
+  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) run.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+size_t lines(const std::string& s) { return static_cast<size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+class RnnetCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kRig)) GTEST_SKIP() << kRig << " is not built";
+    root_ = fs::temp_directory_path() / ("rig_rnnet_cli_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    // A 128x256 room-like input: colour gradient, depth of a sphere of radius 2 m.
+    cv::Mat top(128, 256, CV_8UC3), depth(128, 256, CV_32F, cv::Scalar(2.0f));
+    for (int y = 0; y < top.rows; ++y)
+      for (int x = 0; x < top.cols; ++x) top.at<cv::Vec3b>(y, x) = cv::Vec3b(x % 256, 2 * y, 128);
+    rig::writePng((root_ / "top.png").string(), top);
+    rig::writeExr((root_ / "depth.exr").string(), depth);
+    rig::writeExr((root_ / "small_depth.exr").string(), cv::Mat(64, 128, CV_32F, cv::Scalar(2.0f)));
+  }
+  void TearDown() override {
+    if (!root_.empty()) fs::remove_all(root_);
+  }
+  std::string in(const std::string& name) const { return (root_ / name).string(); }
+  fs::path root_;
+};
+
+TEST_F(RnnetCli, WritesFourOutputsWithTheShippedModel) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
+                            " --threads 1 --out " + in("out"));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const cv::Mat normal = rig::readExr(in("out/normal.exr"));
+  const cv::Mat reflectance = rig::readExr(in("out/reflectance.exr"));
+  ASSERT_EQ(normal.size(), cv::Size(256, 128));
+  ASSERT_EQ(reflectance.size(), cv::Size(256, 128));
+  EXPECT_EQ(rig::readPng(in("out/normal.png")).size(), cv::Size(256, 128));
+  EXPECT_EQ(rig::readPng(in("out/reflectance.png")).size(), cv::Size(256, 128));
+  for (int y = 0; y < 128; y += 7)
+    for (int x = 0; x < 256; x += 5) {
+      EXPECT_NEAR(cv::norm(normal.at<cv::Vec3f>(y, x)), 1.0, 1e-3);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_GE(reflectance.at<cv::Vec3f>(y, x)[c], 0.f);
+        EXPECT_LE(reflectance.at<cv::Vec3f>(y, x)[c], 1.f);
+      }
+    }
+}
+
+TEST_F(RnnetCli, MissingModelIsOneErrorLine) {
+  const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
+                            " --model " + in("none.rnm") + " --out " + in("out"));
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(lines(run.output), 1u) << run.output;
+  EXPECT_NE(run.output.find("none.rnm"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(in("out")));
+}
+
+TEST_F(RnnetCli, CorruptModelIsOneErrorLine) {
+  std::ofstream(in("bad.rnm")) << "this is not a model file, just some text";
+  const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
+                            " --model " + in("bad.rnm") + " --out " + in("out"));
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(lines(run.output), 1u) << run.output;
+  EXPECT_NE(run.output.find("bad.rnm"), std::string::npos) << run.output;
+}
+
+TEST_F(RnnetCli, SizeMismatchIsOneErrorLine) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("small_depth.exr") +
+                            " --out " + in("out"));
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(lines(run.output), 1u) << run.output;
+  EXPECT_NE(run.output.find("small_depth.exr"), std::string::npos) << run.output;
+}
+
+TEST_F(RnnetCli, MissingTopIsOneErrorLine) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  const RigRun run = runRig("rnnet --top " + in("absent.png") + " --depth " + in("depth.exr") +
+                            " --out " + in("out"));
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(lines(run.output), 1u) << run.output;
+  EXPECT_NE(run.output.find("absent.png"), std::string::npos) << run.output;
+}
+
+}  // namespace
