@@ -29,20 +29,24 @@ RigRun runRig(const std::string& arguments) {
   FILE* pipe = ::popen((kRig + " " + arguments + " 2>&1").c_str(), "r");
   if (!pipe) return run;
   std::array<char, 512> buffer;
-  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) run.output.append(buffer.data(), n);
+  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+    run.output.append(buffer.data(), n);
   const int status = ::pclose(pipe);
   run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
 }
 
-size_t lines(const std::string& s) { return static_cast<size_t>(std::count(s.begin(), s.end(), '\n')); }
+size_t lines(const std::string& s) {
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
 class RnnetCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(kRig)) GTEST_SKIP() << kRig << " is not built";
-    root_ = fs::temp_directory_path() / ("rig_rnnet_cli_" + std::to_string(::getpid()) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = fs::temp_directory_path() /
+            ("rig_rnnet_cli_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_);
     // A 128x256 room-like input: colour gradient, depth of a sphere of radius 2 m.

@@ -86,7 +86,8 @@ TEST(DepthNormals, FacesTheCameraAndWrapsAtTheSeam) {
     for (int x : {0, 1, w / 2, w - 1}) {
       const cv::Vec3d d = direction(x, y, h, w);
       const cv::Vec3f n = normals.at<cv::Vec3f>(y, x);
-      EXPECT_GT(-(n[0] * d[0] + n[1] * d[1] + n[2] * d[2]), std::cos(5.0 * M_PI / 180)) << x << "," << y;
+      EXPECT_GT(-(n[0] * d[0] + n[1] * d[1] + n[2] * d[2]), std::cos(5.0 * M_PI / 180))
+          << x << "," << y;
     }
 }
 

@@ -45,8 +45,10 @@ Scores score(const Model& model, const Scene& s) {
 }
 
 TEST(ShippedRnnet, Int8MatchesFloatAndBeatsBaselinesOnLrg360) {
-  const fs::path floatPath = kModels / "rnnet-v1-float.rnm", int8Path = kModels / "rnnet-v1-int8.rnm";
-  if (!fs::exists(floatPath) || !fs::exists(int8Path)) GTEST_SKIP() << "no shipped models in " << kModels;
+  const fs::path floatPath = kModels / "rnnet-v1-float.rnm",
+                 int8Path = kModels / "rnnet-v1-int8.rnm";
+  if (!fs::exists(floatPath) || !fs::exists(int8Path))
+    GTEST_SKIP() << "no shipped models in " << kModels;
   std::vector<Scene> scenes;
   for (auto [name, paper] : {std::pair{"bedroom", 12.7}, std::pair{"classroom", 14.2}}) {
     const fs::path dir = fs::path(RIG_SHARED_DATA_DIR) / "lrg360" / "synthetic" / name;
@@ -58,7 +60,8 @@ TEST(ShippedRnnet, Int8MatchesFloatAndBeatsBaselinesOnLrg360) {
     s.albedoGt = readPng((dir / "albedo_gt.png").string());
     scenes.push_back(std::move(s));
   }
-  if (scenes.empty()) GTEST_SKIP() << "lrg360 synthetic scenes not found under " << RIG_SHARED_DATA_DIR;
+  if (scenes.empty())
+    GTEST_SKIP() << "lrg360 synthetic scenes not found under " << RIG_SHARED_DATA_DIR;
   const Model floatModel = Model::load(floatPath.string());
   const Model int8Model = Model::load(int8Path.string());
   ASSERT_FALSE(floatModel.isInt8());
@@ -68,10 +71,11 @@ TEST(ShippedRnnet, Int8MatchesFloatAndBeatsBaselinesOnLrg360) {
     cv::Mat image8;
     s.rgb.convertTo(image8, CV_8UC3, 255.0);
     const double imageSmse = eval::reflectanceSmse(image8, s.albedoGt, eval::Region::Full);
-    std::printf("%s: normal MAE full/mid float %.2f/%.2f int8 %.2f/%.2f deg; sMSE full/mid float "
-                "%.4f/%.4f int8 %.4f/%.4f (colour image as reflectance %.4f)\n",
-                s.name.c_str(), f.maeFull, f.maeMid, q.maeFull, q.maeMid, f.smseFull, f.smseMid,
-                q.smseFull, q.smseMid, imageSmse);
+    std::printf(
+        "%s: normal MAE full/mid float %.2f/%.2f int8 %.2f/%.2f deg; sMSE full/mid float "
+        "%.4f/%.4f int8 %.4f/%.4f (colour image as reflectance %.4f)\n",
+        s.name.c_str(), f.maeFull, f.maeMid, q.maeFull, q.maeMid, f.smseFull, f.smseMid, q.smseFull,
+        q.smseMid, imageSmse);
     EXPECT_LE(std::fabs(q.maeFull - f.maeFull), 1.0) << s.name;
     EXPECT_LE(std::fabs(q.maeMid - f.maeMid), 1.0) << s.name;
     EXPECT_LE(std::fabs(q.smseFull - f.smseFull), 0.05 * f.smseFull) << s.name;

@@ -1,4 +1,5 @@
-// `rig rnnet-quantize`: calibrates a float RN-Net model on rendered rooms and writes the int8 model.
+// `rig rnnet-quantize`: calibrates a float RN-Net model on rendered rooms and writes the int8
+// model.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -39,12 +40,14 @@ int runRnnetQuantize(int argc, char** argv) {
         std::filesystem::is_regular_file(entry.path() / "depth.exr"))
       rooms.push_back(entry.path());
   std::sort(rooms.begin(), rooms.end());
-  if (rooms.empty()) throw rig::Error(root.string() + ": no room folders with top.png and depth.exr");
+  if (rooms.empty())
+    throw rig::Error(root.string() + ": no room folders with top.png and depth.exr");
   if (rooms.size() > static_cast<size_t>(count)) rooms.resize(count);
 
   std::vector<rig::rnnet::Tensor> calibration;
   for (const auto& room : rooms) {
-    const auto in = rig::cli::loadRnnetInputs((room / "top.png").string(), (room / "depth.exr").string());
+    const auto in =
+        rig::cli::loadRnnetInputs((room / "top.png").string(), (room / "depth.exr").string());
     calibration.push_back(
         rig::rnnet::makeNetworkInput(in.srgb, in.depth, model.graph().inputChannels));
   }
