@@ -205,12 +205,17 @@ SynthResult synthesize(const SynthOptions& options) {
 
 namespace {
 
-json lensJson(const FisheyeLens& lens) {
+json lensJson(const FisheyeLens& lens, bool rear) {
+  // The misalignment alone, relative to the nominal orientation (identity or R_y(180 deg)).
+  const Eigen::Matrix3d nominal =
+      rear ? rotationFromVector(Vector3d(0, kPi, 0)) : Eigen::Matrix3d::Identity();
   return {{"model", "equidistant r = focal * theta"},
           {"fov_degrees", lens.fovDegrees},
           {"focal_pixels", lens.focal},
           {"centre_pixels", toJson(lens.centre)},
-          {"rotation_vector", toJson(rotationToVector(lens.rotation))}};
+          {"rotation_vector", toJson(rotationToVector(lens.rotation))},
+          {"misalignment_rotation_vector",
+           toJson(rotationToVector(nominal.transpose() * lens.rotation))}};
 }
 
 json sceneJson(const SynthResult& result, const SynthOptions& options) {
@@ -299,8 +304,8 @@ json sceneJson(const SynthResult& result, const SynthOptions& options) {
       cams[name] = {{"file", std::string(name) + "_fisheye.png"},
                     {"width", 2 * lenses->lensSize},
                     {"height", lenses->lensSize},
-                    {"front", lensJson(lenses->front)},
-                    {"rear", lensJson(lenses->rear)}};
+                    {"front", lensJson(lenses->front, false)},
+                    {"rear", lensJson(lenses->rear, true)}};
     }
     cams["geometry"] = "tools/synth/fisheye.h";
     j["fisheye"] = cams;
