@@ -15,5 +15,5 @@ mkdir -p "$out"
 "$rig" synth --seed 1 --size 512x1024 --out "$out/room"
 "$rig" process --top "$out/room/top.png" --bottom "$out/room/bottom.png" \
   --hdr "$out/room/top.exr" --baseline 0.2 --out "$out/result"
-"$rig" eval --gt "$out/room" --pred "$out/result" --json "$out/result/eval.json" | tail -n 16
+"$rig" eval --gt "$out/room" --pred "$out/result" --json "$out/eval.json" | tail -n 16
 echo "demo: results in $out/result (look at $out/result/preview.png), ground truth in $out/room"
