@@ -12,34 +12,17 @@
 #include "pipeline/core/color.h"
 #include "pipeline/core/image_io.h"
 #include "tests/envlight/scenes.h"
+#include "tests/support/rig_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RigRun {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr together
-};
+using rig::testing::RigRun;
+using rig::testing::runRig;
+const std::string kRig = rig::testing::rigBinary();
 
-const std::string kRig = std::string(RIG_BINARY_DIR) + "/tools/rig/rig";
-
-RigRun runRig(const std::string& arguments) {
-  RigRun run;
-  FILE* pipe = ::popen((kRig + " " + arguments + " 2>&1").c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 512> buffer;
-  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) {
-    run.output.append(buffer.data(), n);
-  }
-  const int status = ::pclose(pipe);
-  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
-
-size_t lines(const std::string& text) {
-  return std::count(text.begin(), text.end(), '\n');
-}
+using rig::testing::lineCount;
 
 class LightCli : public ::testing::Test {
  protected:
@@ -97,7 +80,7 @@ TEST_F(LightCli, LightRejectsBadInputWithOneLine) {
   for (const Case& c : cases) {
     const RigRun run = runRig("light " + c.arguments);
     EXPECT_EQ(run.exitCode, c.exitCode) << c.arguments << "\n" << run.output;
-    EXPECT_EQ(lines(run.output), 1u) << run.output;
+    EXPECT_EQ(lineCount(run.output), 1u) << run.output;
     EXPECT_NE(run.output.find(c.mentions), std::string::npos) << run.output;
     EXPECT_FALSE(fs::exists(path("map.exr"))) << "left an output behind: " << c.arguments;
   }
@@ -135,7 +118,7 @@ TEST_F(LightCli, InsertRejectsBadInputWithOneLine) {
   for (const Case& c : cases) {
     const RigRun run = runRig("insert " + c.arguments);
     EXPECT_EQ(run.exitCode, c.exitCode) << c.arguments << "\n" << run.output;
-    EXPECT_EQ(lines(run.output), 1u) << run.output;
+    EXPECT_EQ(lineCount(run.output), 1u) << run.output;
     EXPECT_NE(run.output.find(c.mentions), std::string::npos) << run.output;
     EXPECT_FALSE(fs::exists(path("composite.png"))) << "left an output behind: " << c.arguments;
   }

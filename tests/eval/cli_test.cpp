@@ -11,29 +11,15 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/core/image_io.h"
+#include "tests/support/rig_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RigRun {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr together
-};
-
-const std::string kRig = std::string(RIG_BINARY_DIR) + "/tools/rig/rig";
-
-RigRun runRig(const std::string& arguments) {
-  RigRun run;
-  FILE* pipe = ::popen((kRig + " " + arguments + " 2>&1").c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 512> buffer;
-  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-    run.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using rig::testing::RigRun;
+using rig::testing::runRig;
+const std::string kRig = rig::testing::rigBinary();
 
 class EvalCli : public ::testing::Test {
  protected:
