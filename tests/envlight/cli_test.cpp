@@ -1,9 +1,7 @@
 // Tests of `rig light` and `rig insert`: outputs on a small room, exit codes, one-line errors.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <filesystem>
 

@@ -1,10 +1,8 @@
 // Tests of the `rig eval` command line: help, exit codes, one-line errors, the JSON file.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
