@@ -1,1 +1,4 @@
-# calibration/: nothing is built here yet (see README.md in this folder).
+# rig_calibration: fitting the lens and rig models of pipeline/lens, and the rig.yaml file.
+add_library(rig_calibration rig_file.cpp)
+target_link_libraries(rig_calibration PUBLIC rig_lens rig_core opencv_core)
+target_include_directories(rig_calibration PUBLIC ${OpenCV_INCLUDE_DIRS})

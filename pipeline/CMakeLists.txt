@@ -1,5 +1,6 @@
 # pipeline/: pure computation on images and point clouds, one folder per stage.
 add_subdirectory(core)
+add_subdirectory(lens)
 add_subdirectory(envlight)
 add_subdirectory(depth)
 add_subdirectory(insert)

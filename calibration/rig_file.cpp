@@ -1,0 +1,226 @@
+// rig.yaml writer and validating reader (OpenCV FileStorage).
+#include "calibration/rig_file.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/LU>
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "pipeline/core/atomic_file.h"
+#include "pipeline/core/error.h"
+
+namespace rig::calibration {
+
+namespace {
+
+cv::Mat toMat(const Eigen::MatrixXd& m) {
+  cv::Mat out;
+  cv::eigen2cv(m, out);
+  return out;
+}
+
+void writeLens(cv::FileStorage& fs, const char* name, const lens::FisheyeLens& lens,
+               double rmsPixels) {
+  fs << name << "{";
+  fs << "model"
+     << "kannala_brandt";
+  fs << "fov_degrees" << lens.fovDegrees;
+  fs << "focal" << lens.focal;
+  fs << "centre" << toMat(lens.centre);
+  fs << "distortion" << toMat(Eigen::Vector4d(lens.distortion.data()));
+  fs << "rotation" << toMat(lens.rotation);
+  fs << "rms_pixels" << rmsPixels;
+  fs << "}";
+}
+
+void writeCamera(cv::FileStorage& fs, const char* name, const CameraCalibration& camera) {
+  fs << name << "{";
+  fs << "serial" << camera.serial;
+  fs << "frame_width" << camera.frameWidth;
+  fs << "frame_height" << camera.frameHeight;
+  writeLens(fs, "front", camera.front, camera.frontRmsPixels);
+  writeLens(fs, "rear", camera.rear, camera.rearRmsPixels);
+  fs << "}";
+}
+
+// Reads fields of one map, naming the file and the dotted field path in every error.
+class FieldReader {
+ public:
+  FieldReader(const std::string& path, cv::FileNode node, std::string prefix)
+      : path_(path), node_(node), prefix_(std::move(prefix)) {}
+
+  FieldReader child(const std::string& key) const {
+    const cv::FileNode node = field(key);
+    if (!node.isMap()) fail(key, "is not a map");
+    return FieldReader(path_, node, prefix_ + key + ".");
+  }
+
+  double real(const std::string& key) const {
+    const cv::FileNode node = field(key);
+    if (!node.isReal() && !node.isInt()) fail(key, "is not a number");
+    const double value = static_cast<double>(node);
+    if (!std::isfinite(value)) fail(key, "is not finite");
+    return value;
+  }
+
+  int integer(const std::string& key) const {
+    const cv::FileNode node = field(key);
+    if (!node.isInt()) fail(key, "is not an integer");
+    return static_cast<int>(node);
+  }
+
+  std::string text(const std::string& key) const {
+    const cv::FileNode node = field(key);
+    if (!node.isString()) fail(key, "is not a string");
+    return static_cast<std::string>(node);
+  }
+
+  Eigen::MatrixXd matrix(const std::string& key, int rows, int cols) const {
+    const cv::FileNode node = field(key);
+    cv::Mat mat;
+    try {
+      node >> mat;
+    } catch (const cv::Exception&) {
+      fail(key, "is not a matrix");
+    }
+    if (mat.rows != rows || mat.cols != cols || mat.channels() != 1) {
+      std::ostringstream why;
+      why << "must be a " << rows << "x" << cols << " matrix";
+      fail(key, why.str());
+    }
+    mat.convertTo(mat, CV_64F);
+    Eigen::MatrixXd out;
+    cv::cv2eigen(mat, out);
+    if (!out.allFinite()) fail(key, "has non-finite entries");
+    return out;
+  }
+
+  Eigen::Matrix3d rotation(const std::string& key) const {
+    const Eigen::Matrix3d r = matrix(key, 3, 3);
+    // Loose tolerance: the file stores doubles in decimal, a real rotation survives it.
+    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6 || r.determinant() < 0)
+      fail(key, "is not a rotation matrix");
+    return r;
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
+    throw Error(path_ + ": field '" + prefix_ + key + "' " + why);
+  }
+
+ private:
+  cv::FileNode field(const std::string& key) const {
+    const cv::FileNode node = node_[key];
+    if (node.empty() || node.isNone()) fail(key, "is missing");
+    return node;
+  }
+
+  const std::string& path_;
+  cv::FileNode node_;
+  std::string prefix_;
+};
+
+lens::FisheyeLens readLens(const FieldReader& in, double& rmsPixels) {
+  if (in.text("model") != "kannala_brandt") in.fail("model", "must be kannala_brandt");
+  lens::FisheyeLens lens;
+  lens.fovDegrees = in.real("fov_degrees");
+  if (!(lens.fovDegrees > 0.0 && lens.fovDegrees < 360.0))
+    in.fail("fov_degrees", "must be in (0, 360)");
+  lens.focal = in.real("focal");
+  if (!(lens.focal > 0.0)) in.fail("focal", "must be positive");
+  lens.centre = in.matrix("centre", 2, 1);
+  const Eigen::Vector4d k = in.matrix("distortion", 4, 1);
+  for (int i = 0; i < 4; ++i) lens.distortion[i] = k[i];
+  lens.rotation = in.rotation("rotation");
+  rmsPixels = in.real("rms_pixels");
+  if (rmsPixels < 0.0) in.fail("rms_pixels", "must not be negative");
+  return lens;
+}
+
+CameraCalibration readCamera(const FieldReader& in) {
+  CameraCalibration camera;
+  camera.serial = in.text("serial");
+  camera.frameWidth = in.integer("frame_width");
+  camera.frameHeight = in.integer("frame_height");
+  if (camera.frameHeight <= 0) in.fail("frame_height", "must be positive");
+  if (camera.frameWidth != 2 * camera.frameHeight)
+    in.fail("frame_width", "must be twice frame_height (dual-fisheye frame)");
+  camera.front = readLens(in.child("front"), camera.frontRmsPixels);
+  camera.rear = readLens(in.child("rear"), camera.rearRmsPixels);
+  return camera;
+}
+
+}  // namespace
+
+void writeRigFile(const std::string& path, const RigCalibration& rig) {
+  writeAtomically(path, [&](const std::string& tempPath) {
+    cv::FileStorage fs(tempPath, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened()) throw Error(path + ": cannot be opened for writing");
+    fs << "rig_calibration_version" << kRigFileVersion;
+    fs << "date" << rig.date;
+    writeCamera(fs, "top", rig.top);
+    writeCamera(fs, "bottom", rig.bottom);
+    fs << "bottom_to_top_rotation" << toMat(rig.bottomToTopRotation);
+    fs << "bottom_to_top_translation" << toMat(rig.bottomToTopTranslation);
+    fs << "baseline_metres" << rig.baselineMetres;
+    fs << "top_rectification" << toMat(rig.topRectification);
+    fs << "bottom_rectification" << toMat(rig.bottomRectification);
+    fs << "quality"
+       << "{";
+    fs << "residual_disparity_pixels" << rig.residualDisparityPixels;
+    fs << "views_used" << rig.viewsUsed;
+    fs << "views_rejected" << rig.viewsRejected;
+    fs << "}";
+    fs.release();
+  });
+}
+
+RigCalibration readRigFile(const std::string& path) {
+  requireReadableFile(path);
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))
+      throw Error(path + ": not a readable OpenCV YAML file");
+  } catch (const cv::Exception&) {
+    throw Error(path + ": not a valid rig.yaml (YAML parse error)");
+  }
+  const cv::FileNode root = fs.root();
+  if (!root.isMap()) throw Error(path + ": not a valid rig.yaml (top level is not a map)");
+  const FieldReader in(path, root, "");
+  const int version = in.integer("rig_calibration_version");
+  if (version != kRigFileVersion)
+    in.fail("rig_calibration_version", "is " + std::to_string(version) +
+                                           ", this build reads version " +
+                                           std::to_string(kRigFileVersion));
+  RigCalibration rig;
+  rig.date = in.text("date");
+  rig.top = readCamera(in.child("top"));
+  rig.bottom = readCamera(in.child("bottom"));
+  rig.bottomToTopRotation = in.rotation("bottom_to_top_rotation");
+  rig.bottomToTopTranslation = in.matrix("bottom_to_top_translation", 3, 1);
+  rig.baselineMetres = in.real("baseline_metres");
+  if (!(rig.baselineMetres > 0.0)) in.fail("baseline_metres", "must be positive");
+  if (std::abs(rig.bottomToTopTranslation.norm() - rig.baselineMetres) >
+      1e-6 * rig.baselineMetres + 1e-9)
+    in.fail("baseline_metres", "differs from the length of bottom_to_top_translation");
+  rig.topRectification = in.rotation("top_rectification");
+  rig.bottomRectification = in.rotation("bottom_rectification");
+  const FieldReader quality = in.child("quality");
+  rig.residualDisparityPixels = quality.real("residual_disparity_pixels");
+  rig.viewsUsed = quality.integer("views_used");
+  rig.viewsRejected = quality.integer("views_rejected");
+  if (rig.viewsUsed < 0) quality.fail("views_used", "must not be negative");
+  if (rig.viewsRejected < 0) quality.fail("views_rejected", "must not be negative");
+  return rig;
+}
+
+void requireFrameSize(const CameraCalibration& camera, int width, int height,
+                      const std::string& path) {
+  if (camera.frameWidth == width && camera.frameHeight == height) return;
+  throw Error(path + ": calibrated for " + std::to_string(camera.frameWidth) + "x" +
+              std::to_string(camera.frameHeight) + " frames, but the frame is " +
+              std::to_string(width) + "x" + std::to_string(height));
+}
+
+}  // namespace rig::calibration
