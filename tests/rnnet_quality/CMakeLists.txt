@@ -2,8 +2,9 @@
 # of the shipped models on lrg360 (float vs int8; skips without ../shared/data).
 rig_add_test(rnnet_input_tests
   SOURCES depth_normals_test.cpp cli_test.cpp
-  LIBS rig_rnnet rig_core)
-target_compile_definitions(rnnet_input_tests PRIVATE RIG_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+  LIBS rig_rnnet rig_core nlohmann_json::nlohmann_json)
+target_compile_definitions(rnnet_input_tests PRIVATE RIG_MODELS_DIR="${CMAKE_SOURCE_DIR}/models"
+  RIG_RNNET_QUALITY_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 rig_add_test(rnnet_shipped_quality_tests
   SOURCES shipped_quality_test.cpp

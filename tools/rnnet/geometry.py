@@ -1,7 +1,9 @@
 """Normals from a depth panorama by one-sided finite differences (the RN-Net normal base).
 
-The C++ twin is pipeline/rnnet/depth_normals.cpp; both must give the same result (tested in
-tests/rnnet_quality against a file this module writes). For each pixel the 3D point is
+The C++ twin is rig::normalsFromDepth (pipeline/core/depth_normals.h); both must give the
+same result: tests/rnnet_quality compares it with a golden file this module writes
+(make_depth_normal_golden.py), and end to end the C++ float model on lrg360 bedroom matched
+PyTorch with this module to 1.4e-6 (docs/rnnet-training.md). For each pixel the 3D point is
 P = depth * direction (DESIGN.md equirect conventions); along width (wrapping at the seam) and
 height (no wrap) the neighbour whose depth is closer is used for the difference, so normals do
 not smear across depth edges; the normal is the unit cross product of the two differences,
@@ -26,15 +28,15 @@ def depth_normals(depth):
         diff = torch.where(use_next, p_next - p, p - p_prev)
         return diff, ok_prev | ok_next
 
-    inf = torch.full_like(d[:, :, :1], float("nan"))
     du, ok_u = pick(torch.roll(p, 1, 3), torch.roll(p, -1, 3), torch.roll(d, 1, 3), torch.roll(d, -1, 3),
                     torch.roll(valid, 1, 3), torch.roll(valid, -1, 3))
     false_row = torch.zeros_like(valid[:, :, :1])
     zero_row = torch.zeros_like(p[:, :, :1])
+    zero_depth_row = torch.zeros_like(d[:, :, :1])
     p_up = torch.cat([zero_row, p[:, :, :-1]], 2)
     p_down = torch.cat([p[:, :, 1:], zero_row], 2)
-    d_up = torch.cat([torch.zeros_like(inf), d[:, :, :-1]], 2)
-    d_down = torch.cat([d[:, :, 1:], torch.zeros_like(inf)], 2)
+    d_up = torch.cat([zero_depth_row, d[:, :, :-1]], 2)
+    d_down = torch.cat([d[:, :, 1:], zero_depth_row], 2)
     ok_up = torch.cat([false_row, valid[:, :, :-1]], 2)
     ok_down = torch.cat([valid[:, :, 1:], false_row], 2)
     dv, ok_v = pick(p_up, p_down, d_up, d_down, ok_up, ok_down)
