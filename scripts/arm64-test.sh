@@ -1,0 +1,42 @@
+#!/bin/sh
+# Cross-builds for arm64 and runs the tests under qemu-aarch64-static, the int8 kernels on CPU
+# models with and without the dot-product extension.
+#
+# Usage: scripts/arm64-test.sh [TARGET...]   (default: core_tests rnnet_tests)
+# Environment: RIG_ARM64_SYSROOT (default /work/arm64-sysroot), RIG_ARM64_BUILD (default
+# build-arm64 in the repository), RIG_JOBS (default 2).
+set -eu
+
+repo=$(cd "$(dirname "$0")/.." && pwd)
+sysroot=${RIG_ARM64_SYSROOT:-/work/arm64-sysroot}
+build=${RIG_ARM64_BUILD:-$repo/build-arm64}
+jobs=${RIG_JOBS:-2}
+targets=${*:-core_tests rnnet_tests}
+
+sh "$repo/scripts/arm64-sysroot.sh" "$sysroot"
+
+cmake -S "$repo" -B "$build" -G Ninja -DRIG_WERROR=ON \
+  -DCMAKE_TOOLCHAIN_FILE="$repo/cmake/toolchain-aarch64.cmake" -DRIG_ARM64_SYSROOT="$sysroot"
+# shellcheck disable=SC2086
+ninja -C "$build" -j "$jobs" $targets
+
+# ctest runs every test that was built through CMAKE_CROSSCOMPILING_EMULATOR (qemu -cpu max);
+# tests of targets not built here are only placeholders, so they are left out.
+(cd "$build" && ctest -j "$jobs" -L unit --output-on-failure -E '_NOT_BUILT')
+
+# The NEON kernels are chosen at run time from HWCAP, so each CPU model exercises a different
+# set: cortex-a72 has plain NEON only, cortex-a76 and max also have SDOT. Each must match the
+# scalar reference bit for bit (tests/rnnet/kernel_test.cpp), and report the kernels it used.
+if [ -x "$build/tests/rnnet/rnnet_tests" ]; then
+  for cpu in cortex-a72 cortex-a76 max; do
+    echo "== int8 kernels on qemu -cpu $cpu"
+    out=$(qemu-aarch64-static -cpu "$cpu" -L "$sysroot" "$build/tests/rnnet/rnnet_tests" \
+      --gtest_filter='RnnetKernels.*:RnnetGolden.*' 2>&1) || { echo "$out"; exit 1; }
+    echo "$out" | grep -E 'int8 kernels on this machine|PASSED'
+    case "$cpu" in
+      cortex-a72) echo "$out" | grep -q 'neondot' && { echo "unexpected neondot on $cpu"; exit 1; } ;;
+      *) echo "$out" | grep -q 'neon neondot' || { echo "neondot missing on $cpu"; exit 1; } ;;
+    esac
+  done
+fi
+echo "arm64 tests passed"
