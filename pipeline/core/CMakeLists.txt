@@ -2,6 +2,7 @@
 add_library(rig_core
   atomic_file.cpp
   checksum.cpp
+  depth_normals.cpp
   color.cpp
   equirect.cpp
   image_io.cpp

@@ -7,12 +7,12 @@
 #include <cmath>
 
 #include "pipeline/core/color.h"
+#include "pipeline/core/depth_normals.h"
 #include "pipeline/core/equirect.h"
 #include "pipeline/core/error.h"
 #include "pipeline/envlight/near_field_light.h"
 #include "pipeline/insert/sphere_insert.h"
 #include "pipeline/rnnet/model.h"
-#include "pipeline/shading/depth_normals.h"
 
 namespace rig::process {
 
@@ -136,7 +136,7 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     rnnetReflectance = prediction.reflectance;
     result.normalSource = model->isInt8() ? "rnnet int8" : "rnnet float";
   } else {
-    result.normal = shading::normalsFromDepth(result.depth.depth);
+    result.normal = normalsFromDepth(result.depth.depth);
     result.normalSource = "depth";
   }
   end("rnnet");

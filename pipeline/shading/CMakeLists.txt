@@ -1,6 +1,5 @@
 # rig_shading: diffuse shading of every pixel from the near-field light, and normals from depth.
 add_library(rig_shading
-  depth_normals.cpp
   sh_lighting.cpp
   exact_shading.cpp
   shading_map.cpp

@@ -1,5 +1,5 @@
 // Normals from depth on surfaces whose normals are known in closed form.
-#include "pipeline/shading/depth_normals.h"
+#include "pipeline/core/depth_normals.h"
 
 #include <cmath>
 
@@ -8,7 +8,7 @@
 #include "pipeline/core/equirect.h"
 #include "pipeline/core/error.h"
 
-namespace rig::shading {
+namespace rig {
 namespace {
 
 double angleDegrees(const cv::Vec3f& a, const Eigen::Vector3d& b) {
@@ -68,4 +68,4 @@ TEST(DepthNormals, InvalidDepthGivesNoNormalAndBadInputThrows) {
 }
 
 }  // namespace
-}  // namespace rig::shading
+}  // namespace rig

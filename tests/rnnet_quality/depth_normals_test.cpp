@@ -1,4 +1,5 @@
-// depthNormals on an analytic box room (walls' normals known), invalid depth, the 7-channel input.
+// normalsFromDepth on an analytic box room (walls' normals known), invalid depth, the 7-channel
+// input.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "pipeline/core/depth_normals.h"
 #include "pipeline/core/error.h"
 #include "pipeline/rnnet/depth_normals.h"
 #include "pipeline/rnnet/model.h"
@@ -51,7 +53,7 @@ TEST(DepthNormals, RecoversBoxWallsAwayFromTheirEdges) {
       depth.at<float>(y, x) = static_cast<float>(d);
       truth.at<cv::Vec3d>(y, x) = n;
     }
-  const cv::Mat normals = depthNormals(depth);
+  const cv::Mat normals = rig::normalsFromDepth(depth);
   ASSERT_EQ(normals.type(), CV_32FC3);
   int accurate = 0, interior = 0;
   for (int y = 0; y < h; ++y)
@@ -83,7 +85,7 @@ TEST(DepthNormals, FacesTheCameraAndWrapsAtTheSeam) {
   // the tilt of one-sided differences, half a pixel pitch per axis: 2.8 degrees each here).
   const int h = 32, w = 64;
   cv::Mat depth(h, w, CV_32F, cv::Scalar(2.0f));
-  const cv::Mat normals = depthNormals(depth);
+  const cv::Mat normals = rig::normalsFromDepth(depth);
   for (int y = 1; y + 1 < h; ++y)
     for (int x : {0, 1, w / 2, w - 1}) {
       const cv::Vec3d d = direction(x, y, h, w);
@@ -98,15 +100,15 @@ TEST(DepthNormals, InvalidDepthGivesZeroNormals) {
   depth.at<float>(5, 7) = 0.f;
   depth.at<float>(9, 20) = std::numeric_limits<float>::quiet_NaN();
   depth.row(12).setTo(-1.f);
-  const cv::Mat normals = depthNormals(depth);
+  const cv::Mat normals = rig::normalsFromDepth(depth);
   EXPECT_EQ(normals.at<cv::Vec3f>(5, 7), cv::Vec3f(0, 0, 0));
   EXPECT_EQ(normals.at<cv::Vec3f>(9, 20), cv::Vec3f(0, 0, 0));
   for (int x = 0; x < 32; ++x) EXPECT_EQ(normals.at<cv::Vec3f>(12, x), cv::Vec3f(0, 0, 0));
   // Neighbours of a hole still have a valid difference on their other side.
   EXPECT_NEAR(cv::norm(normals.at<cv::Vec3f>(5, 8)), 1.0, 1e-4);
   EXPECT_NEAR(cv::norm(normals.at<cv::Vec3f>(11, 3)), 1.0, 1e-4);
-  EXPECT_THROW(depthNormals(cv::Mat()), Error);
-  EXPECT_THROW(depthNormals(cv::Mat(4, 8, CV_8U)), Error);
+  EXPECT_THROW(rig::normalsFromDepth(cv::Mat()), Error);
+  EXPECT_THROW(rig::normalsFromDepth(cv::Mat(4, 8, CV_8U)), Error);
 }
 
 TEST(DepthNormals, MatchesThePythonTwin) {
@@ -121,7 +123,7 @@ TEST(DepthNormals, MatchesThePythonTwin) {
       depth.at<float>(y, x) = static_cast<float>(2.0 + 0.5 * std::sin(0.4 * x) * std::cos(0.3 * y) +
                                                  (x >= 20 ? 1.0 : 0.0));
   depth.at<float>(5, 7) = 0.f;
-  const cv::Mat normals = depthNormals(depth);
+  const cv::Mat normals = rig::normalsFromDepth(depth);
   const auto& expected = golden.at("normals_hwc");
   ASSERT_EQ(expected.size(), static_cast<size_t>(h) * w * 3);
   for (int y = 0; y < h; ++y)
@@ -142,7 +144,7 @@ TEST(NetworkInput, SevenChannelsAreColourDepthAndDepthNormals) {
     }
   const Tensor t = makeNetworkInput(rgb, depth, 7);
   ASSERT_EQ(t.channels, 7);
-  const cv::Mat normals = depthNormals(depth);
+  const cv::Mat normals = rig::normalsFromDepth(depth);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float* v = t.f.data() + (static_cast<size_t>(y) * w + x) * 7;

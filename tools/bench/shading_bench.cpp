@@ -12,7 +12,7 @@
 #include "pipeline/core/normal_codec.h"
 #include "pipeline/core/point_cloud.h"
 #include "pipeline/refine/refine.h"
-#include "pipeline/shading/depth_normals.h"
+#include "pipeline/core/depth_normals.h"
 #include "pipeline/shading/exact_shading.h"
 #include "pipeline/shading/shading_map.h"
 #include "tools/shading/degraded_reflectance.h"
@@ -48,7 +48,7 @@ const Capture& capture() {
                                                    0.5f + 0.5f * static_cast<float>(d.z()));
       }
     }
-    box.normals = rig::shading::normalsFromDepth(box.depth);
+    box.normals = rig::normalsFromDepth(box.depth);
     box.reflectance = cv::Mat(512, 1024, CV_32FC3, cv::Scalar::all(0.5));
     return box;
   }();

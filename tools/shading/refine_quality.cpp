@@ -15,7 +15,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/refine/refine.h"
-#include "pipeline/shading/depth_normals.h"
+#include "pipeline/core/depth_normals.h"
 #include "pipeline/shading/shading_map.h"
 #include "tools/eval/metrics.h"
 #include "tools/shading/degraded_reflectance.h"
@@ -76,7 +76,7 @@ int main(int argc, char** argv) try {
     const cv::Mat gtShading = rig::readExr(dir + "/shading.exr");
     const cv::Mat gtReflectance = rig::readExr(dir + "/reflectance.exr");
     const cv::Mat normals = normalsFrom == "gt" ? rig::readExr(dir + "/normal.exr")
-                                                : rig::shading::normalsFromDepth(depth);
+                                                : rig::normalsFromDepth(depth);
     const cv::Mat r0 = rig::shading::degradedReflectance(gtReflectance, gtShading, 1);
     const cv::Mat s0 = rig::shading::shadingMap(top, depth, normals);
     const auto start = std::chrono::steady_clock::now();

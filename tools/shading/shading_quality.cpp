@@ -19,7 +19,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/core/point_cloud.h"
-#include "pipeline/shading/depth_normals.h"
+#include "pipeline/core/depth_normals.h"
 #include "pipeline/shading/exact_shading.h"
 #include "pipeline/shading/shading_map.h"
 
@@ -88,7 +88,7 @@ int main(int argc, char** argv) try {
     const cv::Mat gt = rig::readExr(dir + "/shading.exr");
     const cv::Mat reflectance = rig::readExr(dir + "/reflectance.exr");
     const cv::Mat normals = args.normals == "gt" ? rig::readExr(dir + "/normal.exr")
-                                                 : rig::shading::normalsFromDepth(depth);
+                                                 : rig::normalsFromDepth(depth);
     rig::shading::ShadingStats stats;
     const std::clock_t cpuStart = std::clock();
     const auto start = std::chrono::steady_clock::now();
