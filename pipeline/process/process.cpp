@@ -167,9 +167,13 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   for (const Eigen::Vector3d& point : points) {
     ProbeResult probe;
     probe.point = point;
-    probe.map = light.illuminationMap(point, mapSize);
+    // Splats fill the holes a far-from-camera point would otherwise see between lights.
+    envlight::MapOptions mapOptions;
+    mapOptions.splat = true;
+    probe.map = light.illuminationMap(point, mapSize, mapOptions);
     // Spheres must stay clear of the camera: at most a third of their distance from it.
-    probe.radius = std::min(options.sphereRadius, point.norm() / 3.0);
+    const double wanted = options.sphereRadius > 0 ? options.sphereRadius : 0.08 * point.norm();
+    probe.radius = std::min(wanted, point.norm() / 3.0);
     insert::Sphere mirror{point, probe.radius, insert::Material::Mirror, 0.8f, probe.map};
     std::vector<insert::Sphere> spheres = {mirror};
     const Eigen::Vector3d diffuseCentre = point + sideways(point) * (2.5 * probe.radius);

@@ -32,8 +32,10 @@ struct ProcessOptions {
   // Illumination-map points (top camera frame, metres); empty = chosen automatically in free
   // space around the camera (see automaticProbes()).
   std::vector<Eigen::Vector3d> probes;
-  int mapHeight = 0;          // illumination maps mapHeight x 2 mapHeight; 0 = input height
-  double sphereRadius = 0.1;  // inserted spheres, metres (clamped to fit in free space)
+  int mapHeight = 0;  // illumination maps mapHeight x 2 mapHeight; 0 = input height
+  // Inserted spheres, metres; 0 = 8% of the point's distance, so they look the same size from
+  // the camera wherever they are (always at most a third of that distance).
+  double sphereRadius = 0;
   int threads = 2;
 };
 

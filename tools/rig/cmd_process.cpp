@@ -67,7 +67,7 @@ int runProcess(int argc, char** argv) {
       .value("probes", "X,Y,Z[;X,Y,Z...]",
              "illumination-map points in metres, top camera frame (default: 4 around the camera)")
       .value("map-size", "HxW", "illumination map size (default: the input size)")
-      .value("radius", "METRES", "radius of the inserted spheres", "0.1")
+      .value("radius", "METRES", "radius of the inserted spheres (default: 8% of their distance)")
       .value("threads", "N", "worker threads", "2")
       .flag("overwrite", "replace DIR if it exists")
       .flag("quiet", "no progress on stderr")
@@ -86,7 +86,7 @@ int runProcess(int argc, char** argv) {
   const long threads = options.integer("threads");
   if (threads < 1 || threads > 64) throw rig::cli::UsageError("--threads must be 1..64");
   settings.threads = static_cast<int>(threads);
-  settings.sphereRadius = options.positive("radius");
+  if (options.has("radius")) settings.sphereRadius = options.positive("radius");
   if (options.has("probes")) settings.probes = parseProbes(options.text("probes"));
   if (options.has("map-size")) settings.mapHeight = options.equirectSize("map-size").height;
 
