@@ -7,7 +7,7 @@
 #include <string>
 
 #include "pipeline/core/error.h"
-#include "pipeline/shading/parallel_for.h"
+#include "pipeline/core/parallel_for.h"
 
 namespace rig::refine {
 
@@ -25,7 +25,7 @@ struct Grid {
 
   template <typename Body>
   void rows(const Body& body) const {
-    shading::parallelRanges(h, threads, kRowChunk, [&](int v0, int v1) {
+    parallelRanges(h, threads, kRowChunk, [&](int v0, int v1) {
       for (int v = v0; v < v1; ++v) body(v);
     });
   }
@@ -33,7 +33,7 @@ struct Grid {
   template <typename Body>
   double sum(const Body& body) const {
     std::vector<double> partial((h + kRowChunk - 1) / kRowChunk, 0.0);
-    shading::parallelRanges(h, threads, kRowChunk, [&](int v0, int v1) {
+    parallelRanges(h, threads, kRowChunk, [&](int v0, int v1) {
       double s = 0;
       for (int v = v0; v < v1; ++v) s += body(v);
       partial[v0 / kRowChunk] = s;

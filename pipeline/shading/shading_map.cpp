@@ -11,7 +11,7 @@
 #include "pipeline/core/equirect.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/point_cloud.h"
-#include "pipeline/shading/parallel_for.h"
+#include "pipeline/core/parallel_for.h"
 #include "pipeline/shading/sh_lighting.h"
 
 namespace rig::shading {

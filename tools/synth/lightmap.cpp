@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "tools/synth/noise.h"
-#include "tools/synth/parallel.h"
+#include "pipeline/core/parallel_for.h"
 
 namespace rig::synth {
 

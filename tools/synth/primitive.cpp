@@ -254,7 +254,8 @@ std::optional<Hit> intersect(const Primitive& p, const Ray& ray, double low, dou
   Hit hit;
   hit.distance = t;
   hit.localPoint = o + t * d;
-  Eigen::Vector3d localNormal;
+  Eigen::Vector3d localNormal =
+      Eigen::Vector3d::Zero();  // set by parameterise(); GCC 12 on aarch64 cannot see it
   parameterise(p, hit.localPoint, hit, localNormal);
   hit.point = ray.origin + t * ray.direction;
   hit.normal = p.rotation * localNormal;

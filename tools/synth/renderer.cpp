@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tools/synth/parallel.h"
+#include "pipeline/core/parallel_for.h"
 
 namespace rig::synth {
 

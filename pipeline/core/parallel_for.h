@@ -1,4 +1,5 @@
-// A minimal parallel-for over std::thread for the shading and refinement passes.
+// A minimal parallel-for over std::thread for image passes whose results must not depend on the
+// split.
 #pragma once
 
 #include <algorithm>
@@ -8,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-namespace rig::shading {
+namespace rig {
 
 // Calls body(begin, end) over chunks of [0, count) on `threads` threads. Every index is computed
 // independently of the split, so results do not depend on the thread count.
@@ -39,4 +40,12 @@ void parallelRanges(int count, int threads, int chunk, const Body& body) {
   if (failure) std::rethrow_exception(failure);
 }
 
-}  // namespace rig::shading
+// Calls body(i) for every i in [0, count), in chunks of `chunk` indices.
+template <typename Body>
+void parallelFor(int count, int threads, int chunk, const Body& body) {
+  parallelRanges(count, threads, chunk, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) body(i);
+  });
+}
+
+}  // namespace rig
