@@ -1,4 +1,6 @@
 // `rig synth` command line: bad input gives one clear line, a non-zero exit, no output folder.
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,7 +19,9 @@ struct CommandResult {
 };
 
 CommandResult runRig(const std::string& arguments) {
-  const fs::path errors = fs::temp_directory_path() / "rig_synth_cli_stderr.txt";
+  // Per process: ctest runs these tests in parallel processes.
+  const fs::path errors =
+      fs::temp_directory_path() / ("rig_synth_cli_stderr_" + std::to_string(::getpid()) + ".txt");
   const std::string command = std::string(RIG_BINARY_DIR) + "/tools/rig/rig " + arguments +
                               " >/dev/null 2>" + errors.string();
   const int status = std::system(command.c_str());
@@ -37,7 +41,7 @@ int lineCount(const std::string& text) {
 class SynthCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    out_ = fs::temp_directory_path() / "rig_synth_cli_out";
+    out_ = fs::temp_directory_path() / ("rig_synth_cli_out_" + std::to_string(::getpid()));
     fs::remove_all(out_);
   }
   void expectRefused(const std::string& arguments, const std::string& mention) {
