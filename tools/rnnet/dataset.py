@@ -17,6 +17,9 @@ import torch.nn.functional as F  # noqa: E402
 import geometry  # noqa: E402
 
 REQUIRED = ("top.png", "depth.exr", "normal.exr", "reflectance.png")
+# Optional: our own stereo depth of the room (`rig depth` on top.png + bottom.png), so the net
+# also learns from the depth it will be given in `rig process`, not only from noisy ground truth.
+STEREO_DEPTH = "depth_stereo.exr"
 
 
 def read_rgb_png(path):
@@ -36,9 +39,11 @@ def read_exr(path):
 
 
 def load_room(folder):
-    """(rgb, depth, normal, reflectance) tensors of one room, (C, H, W)."""
+    """(rgb, depth, normal, reflectance, stereo depth or None) tensors of one room, (C, H, W)."""
+    stereo = os.path.join(folder, STEREO_DEPTH)
     return (read_rgb_png(os.path.join(folder, "top.png")), read_exr(os.path.join(folder, "depth.exr")),
-            read_exr(os.path.join(folder, "normal.exr")), read_rgb_png(os.path.join(folder, "reflectance.png")))
+            read_exr(os.path.join(folder, "normal.exr")), read_rgb_png(os.path.join(folder, "reflectance.png")),
+            read_exr(stereo) if os.path.isfile(stereo) else None)
 
 
 def complete_rooms(root):
@@ -58,13 +63,13 @@ def complete_rooms(root):
 class RoomPool:
     """Rooms in memory (float16), topped up from disk while the renderer is still writing."""
 
-    def __init__(self, root):
-        self.root = root
+    def __init__(self, roots):
+        self.roots = [roots] if isinstance(roots, str) else list(roots)
         self.folders = []
         self.rooms = []
 
     def refresh(self):
-        for folder in complete_rooms(self.root):
+        for folder in (f for root in self.roots for f in complete_rooms(root)):
             if folder in self.folders:
                 continue
             try:
@@ -72,7 +77,7 @@ class RoomPool:
             except RuntimeError:
                 continue  # still being written; next refresh
             self.folders.append(folder)
-            self.rooms.append(tuple(t.half() for t in room))
+            self.rooms.append(tuple(None if t is None else t.half() for t in room))
         return len(self.rooms)
 
 
@@ -128,12 +133,51 @@ def downsample(rgb, depth, normal, reflectance, factor):
     return pool(rgb), pool(depth), n, pool(reflectance)
 
 
-def augmented_batch(pool, batch, factor, generator, noise_probability=0.8):
-    """A training batch (input, reflectance target, normal target) at 1/factor of the render size."""
-    rgbs, depths, normals, refls = [], [], [], []
+def uniform(low, high, generator):
+    return float(torch.empty(1).uniform_(low, high, generator=generator))
+
+
+def recolour(rgb, refl, generator):
+    """A different room with the same light: the render's shading S = I / R (linear, per
+    channel) is kept, the reflectance is remapped (desaturated towards grey, a random gamma that
+    darkens mid-tones and keeps whites, a small tint), the shading's contrast and colour are
+    changed, and the image is recomposed as R' S' (clipped like the 8-bit render).
+
+    Why: rig synth rooms are bright and colourful, evenly lit from the ceiling; real rooms (and
+    the lrg360 scenes) are often dim, grey and black, lit by lamps and windows. Clipped pixels of
+    the render keep S = 1 / R there, a lower bound, so they stay at or below white."""
+    refl_lin = srgb_to_linear(refl)
+    rgb_lin = srgb_to_linear(rgb)
+    shading = rgb_lin / torch.clamp(refl_lin, min=1.0 / 255.0)
+    grey = (0.2126 * refl_lin[0] + 0.7152 * refl_lin[1] + 0.0722 * refl_lin[2]).unsqueeze(0)
+    saturation = uniform(0.0, 1.0, generator) ** 0.7
+    out = grey + saturation * (refl_lin - grey)
+    out = torch.clamp(out, 0.0, 1.0) ** math.exp(uniform(-0.3, 0.7, generator))
+    tint = torch.exp(torch.empty(3, 1, 1).uniform_(-0.08, 0.08, generator=generator))
+    out = torch.clamp(out * tint, 0.0, 1.0)
+    median = torch.clamp(shading.median(), min=1e-4)
+    shading = median * (shading / median) ** math.exp(uniform(-0.2, 0.5, generator))
+    shading = shading * torch.exp(torch.empty(3, 1, 1).uniform_(-0.12, 0.12, generator=generator))
+    return linear_to_srgb(out * shading), linear_to_srgb(out)
+
+
+def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recolour_probability=0.0,
+                    stereo_probability=0.0, exposure_range=(-0.7, 0.7)):
+    """A training batch (input, reflectance target, normal target) at 1/factor of the render size.
+
+    recolour_probability: share of samples recoloured (recolour()); stereo_probability: share of
+    samples of rooms that have our stereo depth that take it as input instead of ground truth
+    (those get no extra depth noise: the stereo errors are the real thing)."""
+    rgbs, depths, normals, refls, stereo_flags = [], [], [], [], []
     for _ in range(batch):
         i = int(torch.randint(len(pool.rooms), (1,), generator=generator))
-        rgb, depth, normal, refl = (t.float() for t in pool.rooms[i])
+        rgb, depth, normal, refl, stereo = (None if t is None else t.float() for t in pool.rooms[i])
+        use_stereo = stereo is not None and float(torch.rand(1, generator=generator)) < stereo_probability
+        if use_stereo:
+            depth = stereo
+        stereo_flags.append(use_stereo)
+        if float(torch.rand(1, generator=generator)) < recolour_probability:
+            rgb, refl = recolour(rgb, refl, generator)
         w = rgb.shape[2]
         shift = int(torch.randint(w, (1,), generator=generator))
         rgb, depth, normal, refl = (torch.roll(t, shift, 2) for t in (rgb, depth, normal, refl))
@@ -143,11 +187,12 @@ def augmented_batch(pool, batch, factor, generator, noise_probability=0.8):
             # W - 1 - c (pixel centres are symmetric about the image centre); n_x flips.
             rgb, depth, normal, refl = (torch.flip(t, [2]) for t in (rgb, depth, normal, refl))
             normal = normal * torch.tensor([-1.0, 1.0, 1.0]).view(3, 1, 1)
-        exposure = math.exp(float(torch.empty(1).uniform_(-0.7, 0.7, generator=generator)))
+        exposure = math.exp(uniform(exposure_range[0], exposure_range[1], generator))
         rgb = linear_to_srgb(srgb_to_linear(rgb) * exposure)
         rgbs.append(rgb), depths.append(depth), normals.append(normal), refls.append(refl)
     rgb, depth, normal, refl = (torch.stack(t) for t in (rgbs, depths, normals, refls))
     rgb, depth, normal, refl = downsample(rgb, depth, normal, refl, factor)
     if float(torch.rand(1, generator=generator)) < noise_probability:
-        depth = noisy_depth(depth, generator)
+        keep = torch.tensor(stereo_flags).view(-1, 1, 1, 1)
+        depth = torch.where(keep, depth, noisy_depth(depth, generator))
     return make_input(rgb, depth), refl, normal

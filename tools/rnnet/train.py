@@ -77,7 +77,9 @@ def save(path, model, extra):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--data", required=True, help="folder of rendered rooms (render_dataset.sh)")
+    p.add_argument("--data", required=True, nargs="+",
+                   help="folder(s) of rendered rooms (render_dataset.sh); rooms with depth_stereo.exr "
+                        "can train on our stereo depth (--stereo)")
     p.add_argument("--out", required=True)
     p.add_argument("--minutes", type=float, default=70.0, help="wall-time budget")
     p.add_argument("--small-fraction", type=float, default=0.5)
@@ -90,6 +92,12 @@ def main():
     p.add_argument("--threads", type=int, default=1,
                    help="1 is far faster than 2 on a loaded 2-core machine (OpenMP barriers)")
     p.add_argument("--resume", help="checkpoint to start from")
+    p.add_argument("--recolour", type=float, default=0.0,
+                   help="share of samples recoloured (dataset.recolour: greyer, darker rooms, other light)")
+    p.add_argument("--stereo", type=float, default=0.0,
+                   help="share of samples with depth_stereo.exr that take it as input")
+    p.add_argument("--exposure", type=float, nargs=2, default=[-0.7, 0.7], metavar=("LOW", "HIGH"),
+                   help="log exposure range of the linear image")
     args = p.parse_args()
     torch.set_num_threads(args.threads)
     torch.manual_seed(args.seed)
@@ -126,7 +134,10 @@ def main():
             group["lr"] = lr
         small = progress < args.small_fraction
         x, refl_t, normal_t = dataset.augmented_batch(pool, args.batch_small if small else args.batch_full,
-                                                      2 if small else 1, generator)
+                                                      2 if small else 1, generator,
+                                                      recolour_probability=args.recolour,
+                                                      stereo_probability=args.stereo,
+                                                      exposure_range=args.exposure)
         refl, normal = model(x)
         lr_loss = reflectance_loss(refl, refl_t)
         ln_loss = normal_loss(normal, normal_t)

@@ -1,0 +1,35 @@
+#!/bin/bash
+# Scores the whole pipeline end to end on rendered stereo rooms: `rig process` on top.png +
+# bottom.png (baseline from scene.json, else 0.20 m), then `rig eval` per room; mean over rooms.
+# usage: evaluate_process.sh RIG ROOMS_DIR OUT_DIR [rig process options, e.g. --model M]
+# Prints one JSON line: rooms, normal MAE full/mid (degrees), refined and coarse reflectance
+# sMSE full/mid, depth AbsRel mid. Rooms without bottom.png are skipped.
+set -euo pipefail
+rig=${1:?rig binary}; rooms=${2:?rooms dir}; out=${3:?output dir}; shift 3
+mkdir -p "$out"
+for room in "$rooms"/*/; do
+  room=${room%/}
+  [[ -f "$room/bottom.png" ]] || continue
+  name=$(basename "$room")
+  baseline=0.2
+  if [[ -f "$room/scene.json" ]]; then
+    baseline=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1])).get("baseline", 0.2))' \
+      "$room/scene.json")
+  fi
+  rm -rf "$out/$name"
+  "$rig" process --quiet --top "$room/top.png" --bottom "$room/bottom.png" --baseline "$baseline" \
+    "$@" --out "$out/$name"
+  "$rig" eval --gt "$room" --pred "$out/$name" --json "$out/$name.json" >/dev/null
+done
+/usr/bin/python3 - "$out" <<'PY'
+import glob, json, sys
+rows = [json.load(open(p)) for p in sorted(glob.glob(sys.argv[1] + "/*.json"))]
+mean = lambda values: sum(values) / len(values)
+out = {"rooms": len(rows)}
+for region in ("full", "mid"):
+    out["normal_mae_deg_" + region] = round(mean([r["normal"]["mae_deg"][region] for r in rows]), 3)
+    out["refined_smse_" + region] = round(mean([r["reflectance"]["refined"]["smse"][region] for r in rows]), 5)
+    out["coarse_smse_" + region] = round(mean([r["reflectance"]["coarse"]["smse"][region] for r in rows]), 5)
+out["depth_abs_rel_mid"] = round(mean([r["depth"]["mid"]["abs_rel"] for r in rows]), 4)
+print(json.dumps(out))
+PY
