@@ -3,6 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <vector>
+
 namespace rig {
 namespace {
 
@@ -34,6 +40,37 @@ TEST(Color, EightBitImagesRoundTrip) {
   EXPECT_EQ(enc.at<uint8_t>(0), 0);
   EXPECT_EQ(enc.at<uint8_t>(1), 0);
   EXPECT_EQ(enc.at<uint8_t>(2), 255);
+}
+
+// The table encoder must give exactly the direct formula: every 64th float bit pattern in
+// [0, 1.5] (about 17 M values, so every level boundary is crossed many times), and the
+// neighbours of each boundary.
+TEST(Color, TableEncodingEqualsDirectEncoding) {
+  std::vector<float> values;
+  uint32_t top;
+  const float limit = 1.5f;
+  std::memcpy(&top, &limit, sizeof top);
+  for (uint32_t bits = 0; bits <= top; bits += 64) {
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    values.push_back(f);
+  }
+  for (int level = 0; level < 256; ++level) {
+    const float boundary = srgbToLinear((level + 0.5f) / 255.f);
+    float f = boundary;
+    for (int step = 0; step < 8; ++step) f = std::nextafter(f, 0.f);
+    for (int step = 0; step < 16; ++step, f = std::nextafter(f, 2.f)) values.push_back(f);
+  }
+  values.push_back(-0.f);
+  values.push_back(std::numeric_limits<float>::infinity());
+  values.push_back(-std::numeric_limits<float>::infinity());
+  cv::Mat linear(1, static_cast<int>(values.size()), CV_32F, values.data());
+  const cv::Mat encoded = linearToSrgb8(linear);
+  int mismatches = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (encoded.at<uint8_t>(0, static_cast<int>(i)) != linearToSrgb8Direct(values[i])) ++mismatches;
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 }  // namespace

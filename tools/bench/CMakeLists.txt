@@ -17,6 +17,7 @@ rig_add_benchmark(depth_bench SOURCES depth_bench.cpp ../../tests/depth/syntheti
 rig_add_benchmark(drivers_bench SOURCES drivers_bench.cpp ../../tests/drivers/hevc_test_clip.cpp LIBS rig_drivers_fake rig_drivers_gear360 rig_drivers_hevc rig_drivers_v4l2 opencv_imgproc PkgConfig::LIBAV)
 rig_add_benchmark(shading_bench SOURCES shading_bench.cpp LIBS rig_shading rig_refine)
 rig_add_benchmark(process_bench SOURCES process_bench.cpp LIBS rig_process)
+rig_add_benchmark(color_bench SOURCES color_bench.cpp LIBS rig_core)
 rig_add_benchmark(normals_bench SOURCES normals_bench.cpp LIBS rig_normals rig_core)
 target_compile_definitions(process_bench PRIVATE RIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 rig_add_benchmark(storage_bench SOURCES storage_bench.cpp LIBS rig_storage)
