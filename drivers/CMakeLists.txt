@@ -70,3 +70,8 @@ target_link_libraries(rig_drivers_fake PUBLIC rig_drivers rig_drivers_gpio rig_d
 add_library(rig_drivers_filesystem STATIC posix_filesystem.cpp)
 add_library(rig_drivers_filesystem_fake STATIC fake/fake_filesystem.cpp)
 target_link_libraries(rig_drivers_filesystem_fake PUBLIC rig_drivers_filesystem)
+
+# The real camera a selector names (rig's capture commands and rigd's live rig).
+add_library(rig_drivers_live STATIC live_camera.cpp)
+target_link_libraries(rig_drivers_live PUBLIC rig_drivers PRIVATE rig_drivers_gear360
+  rig_drivers_hevc rig_drivers_usb rig_drivers_v4l2)

@@ -21,8 +21,8 @@ target_compile_definitions(rig_daemon PRIVATE RIG_MODELS_DIR="${CMAKE_SOURCE_DIR
 
 # The real hardware, kept apart so the tests link only the fakes.
 add_library(rig_daemon_live STATIC live_rig.cpp)
-target_link_libraries(rig_daemon_live PUBLIC rig_daemon rig_drivers_v4l2 rig_drivers_gear360
-  rig_drivers_hevc rig_drivers_usb rig_drivers_gpio)
+target_link_libraries(rig_daemon_live PUBLIC rig_daemon rig_drivers_live
+  rig_drivers_gpio)
 
 add_executable(rigd rigd_main.cpp)
 target_link_libraries(rigd PRIVATE rig_daemon_live rig_cli)

@@ -4,7 +4,6 @@
 
 #include <memory>
 
-#include "drivers/usb_bus.h"
 #include "firmware/rigd/config.h"
 #include "firmware/rigd/daemon.h"
 
@@ -18,7 +17,6 @@ class LiveRig {
   Hardware hardware();
 
  private:
-  std::vector<std::unique_ptr<drivers::UsbBus>> buses_;
   std::unique_ptr<drivers::Camera> top_, bottom_;
   std::unique_ptr<drivers::Button> button_;
   std::unique_ptr<drivers::Led> led_;

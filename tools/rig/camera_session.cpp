@@ -8,10 +8,7 @@
 
 #include "drivers/camera_selector.h"
 #include "drivers/clock.h"
-#include "drivers/gear360/gear360_camera.h"
-#include "drivers/gear360/hevc_decoder.h"
-#include "drivers/usb/libusb_bus.h"
-#include "drivers/v4l2/v4l2_camera.h"
+#include "drivers/live_camera.h"
 #include "pipeline/core/error.h"
 #include "tools/cli/options.h"
 
@@ -24,68 +21,13 @@ std::shared_ptr<drivers::Recording> loadRecordingOrThrow(const std::string& dire
   return recording;
 }
 
-namespace {
-
-// A Gear 360 with the USB bus it needs, as one Camera the commands can own.
-class OwnedGear360 final : public drivers::Camera {
- public:
-  OwnedGear360(std::unique_ptr<drivers::UsbBus> bus, drivers::Gear360Config config)
-      : bus_(std::move(bus)) {
-    int error = 0;
-    auto decoder = drivers::makeHevcDecoder(error);
-    camera_ =
-        std::make_unique<drivers::Gear360Camera>(*bus_, std::move(config), std::move(decoder));
-  }
-  ~OwnedGear360() override {
-    camera_.reset();
-    bus_->close();
-  }
-  int open() override {
-    if (int e = bus_->open()) return e;
-    return camera_->open();
-  }
-  void close() override { camera_->close(); }
-  drivers::CameraIdentity identity() const override { return camera_->identity(); }
-  std::vector<drivers::CameraMode> modes() override { return camera_->modes(); }
-  int configure(const drivers::CameraMode& mode) override { return camera_->configure(mode); }
-  int start() override { return camera_->start(); }
-  int stop() override { return camera_->stop(); }
-  int nextFrame(drivers::Frame& frame, int timeoutMs) override {
-    return camera_->nextFrame(frame, timeoutMs);
-  }
-  int setControls(const drivers::CameraControls& c) override { return camera_->setControls(c); }
-  int getControls(drivers::CameraControls& c) override { return camera_->getControls(c); }
-  bool pollEvent(drivers::CameraEvent& event) override { return camera_->pollEvent(event); }
-
- private:
-  std::unique_ptr<drivers::UsbBus> bus_;
-  std::unique_ptr<drivers::Gear360Camera> camera_;
-};
-
-}  // namespace
-
 std::unique_ptr<drivers::Camera> makeLiveCamera(const std::string& spec) {
   drivers::CameraSelector selector;
   std::string error;
   if (!drivers::parseCameraSelector(spec, selector, error)) throw UsageError(error);
-  if (selector.driver == "gear360") {
-    drivers::Gear360Config config;
-    config.serial = selector.serial;
-    config.portPath = selector.busPath;
-    return std::make_unique<OwnedGear360>(drivers::makeLibusbBus(), config);
-  }
-  auto& system = drivers::realV4l2System();
-  if (!selector.node.empty()) return std::make_unique<drivers::V4l2Camera>(selector.node, system);
-  // By serial or bus path: the node whose identity matches.
-  for (const std::string& node : system.videoNodes()) {
-    drivers::V4l2Camera probe(node, system);
-    if (probe.open() != 0) continue;
-    const bool match = drivers::selects(selector, probe.identity());
-    probe.close();
-    if (match) return std::make_unique<drivers::V4l2Camera>(node, system);
-  }
-  throw rig::Error("camera '" + spec +
-                   "': no attached V4L2 camera has that identity (see rig cameras)");
+  auto camera = drivers::makeLiveCamera(selector, error);
+  if (!camera) throw rig::Error("camera '" + spec + "': " + error);
+  return camera;
 }
 
 drivers::CameraMode startCamera(drivers::Camera& camera, const std::string& role, int width,
