@@ -3,6 +3,7 @@
 
 # The interfaces and what every driver shares (frames, clock, log).
 add_library(rig_drivers STATIC
+  camera_json.cpp
   camera_selector.cpp
   clock.cpp
   frame.cpp
@@ -10,7 +11,7 @@ add_library(rig_drivers STATIC
   interfaces.cpp
   log.cpp
 )
-target_link_libraries(rig_drivers PUBLIC opencv_core)
+target_link_libraries(rig_drivers PUBLIC opencv_core nlohmann_json::nlohmann_json)
 
 add_library(rig_drivers_gpio STATIC
   gpio/button_debouncer.cpp

@@ -14,20 +14,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "drivers/camera_json.h"
+
 namespace rig::drivers {
 namespace {
 
 using nlohmann::json;
-
-json controlsToJson(const CameraControls& c) {
-  json j = json::object();
-  if (c.autoExposure) j["auto_exposure"] = *c.autoExposure;
-  if (c.exposureTime100us) j["exposure_time_100us"] = *c.exposureTime100us;
-  if (c.gain) j["gain"] = *c.gain;
-  if (c.autoWhiteBalance) j["auto_white_balance"] = *c.autoWhiteBalance;
-  if (c.whiteBalanceKelvin) j["white_balance_kelvin"] = *c.whiteBalanceKelvin;
-  return j;
-}
 
 // Field readers that name what is wrong; they throw std::runtime_error, caught in
 // loadRecording (no exception leaves this file).
@@ -373,7 +365,7 @@ int RecordingWriter::finish(const std::string& createdBy, std::string& error) {
                          {"height", camera.mode.height},
                          {"fps", camera.mode.fps},
                          {"encoding", encodingName(camera.mode.encoding)}}},
-                       {"controls", controlsToJson(camera.controls)}});
+                       {"controls", cameraControlsJson(camera.controls)}});
   }
   index["cameras"] = cameras;
   std::vector<RecordedFrame> frames = recording_.frames;
@@ -395,7 +387,7 @@ int RecordingWriter::finish(const std::string& createdBy, std::string& error) {
   for (const auto& change : recording_.controlChanges) {
     changes.push_back({{"camera", change.camera},
                        {"monotonic_ns", change.monotonicNs},
-                       {"controls", controlsToJson(change.controls)}});
+                       {"controls", cameraControlsJson(change.controls)}});
   }
   index["control_changes"] = changes;
   json buttons = json::array();

@@ -6,30 +6,13 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
 
+#include "drivers/camera_json.h"
 #include "drivers/log.h"
 #include "firmware/rigd/daemon_log.h"
 #include "pipeline/core/error.h"
 
 namespace rig::daemon {
 namespace {
-
-nlohmann::json identityJson(const drivers::CameraIdentity& identity) {
-  return {{"driver", identity.driver},
-          {"name", identity.name},
-          {"serial", identity.serial},
-          {"bus_path", identity.busPath},
-          {"node", identity.node}};
-}
-
-nlohmann::json controlsJson(const drivers::CameraControls& c) {
-  nlohmann::json j = nlohmann::json::object();
-  if (c.autoExposure) j["auto_exposure"] = *c.autoExposure;
-  if (c.exposureTime100us) j["exposure_time_100us"] = *c.exposureTime100us;
-  if (c.gain) j["gain"] = *c.gain;
-  if (c.autoWhiteBalance) j["auto_white_balance"] = *c.autoWhiteBalance;
-  if (c.whiteBalanceKelvin) j["white_balance_kelvin"] = *c.whiteBalanceKelvin;
-  return j;
-}
 
 std::vector<FrameTimes> timesOf(const std::vector<drivers::Frame>& frames) {
   std::vector<FrameTimes> times;
@@ -100,7 +83,7 @@ OnePair grabPair(CameraStream& top, CameraStream& bottom, int64_t notBeforeNs,
 
 nlohmann::json frameJson(const CameraStream& stream, const drivers::Frame& frame,
                          const ClockMapping& clock) {
-  nlohmann::json j = {{"identity", identityJson(stream.identity())},
+  nlohmann::json j = {{"identity", drivers::cameraIdentityJson(stream.identity())},
                       {"mode",
                        {{"encoding", drivers::encodingName(stream.mode().encoding)},
                         {"width", stream.mode().width},
@@ -111,7 +94,7 @@ nlohmann::json frameJson(const CameraStream& stream, const drivers::Frame& frame
                       {"mapped_ns", clock.hostTime({frame.monotonicNs, frame.deviceTimestampNs})},
                       {"device_clock_used", clock.usesDeviceClock()},
                       {"arrival_jitter_ms", clock.residualNs() / 1e6},
-                      {"controls", controlsJson(stream.controls())}};
+                      {"controls", drivers::cameraControlsJson(stream.controls())}};
   if (frame.deviceTimestampNs) j["device_ns"] = *frame.deviceTimestampNs;
   return j;
 }

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "drivers/camera_json.h"
 #include "drivers/fake/replay_camera.h"
 #include "drivers/frame_pairing.h"
 #include "pipeline/core/atomic_file.h"
@@ -22,14 +23,6 @@ constexpr const char* kSummary =
     "timestamp (mutual nearest, at most --max-skew-ms apart) and writes the first pair at or\n"
     "after --after-ms into DIR as top.png, bottom.png and capture.json (identities, timestamps,\n"
     "skew, controls). Sources: --replay REC (a recording) or --top CAM --bottom CAM (V4L2).";
-
-nlohmann::json identityJson(const rig::drivers::CameraIdentity& identity) {
-  return {{"driver", identity.driver},
-          {"name", identity.name},
-          {"serial", identity.serial},
-          {"bus_path", identity.busPath},
-          {"node", identity.node}};
-}
 
 int runCapture(int argc, char** argv) {
   rig::cli::Options options("capture", kSummary);
@@ -142,7 +135,7 @@ int runCapture(int argc, char** argv) {
   for (int i = 0; i < 2; ++i) {
     rig::drivers::CameraControls controls;
     cameras[i]->getControls(controls);
-    nlohmann::json c = {{"identity", identityJson(cameras[i]->identity())},
+    nlohmann::json c = {{"identity", rig::drivers::cameraIdentityJson(cameras[i]->identity())},
                         {"sequence", frames2[i]->sequence},
                         {"monotonic_ns", frames2[i]->monotonicNs},
                         {"file", std::string(roles[i]) + ".png"}};
