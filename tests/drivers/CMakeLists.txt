@@ -29,5 +29,5 @@ rig_add_test(drivers_usb_test
   LIBS rig_drivers_usb rig_drivers_gear360)
 rig_add_test(drivers_cli_test
   SOURCES cli_test.cpp
-  LIBS nlohmann_json::nlohmann_json opencv_imgcodecs)
+  LIBS nlohmann_json::nlohmann_json opencv_imgcodecs rig_test_support)
 add_dependencies(drivers_cli_test rig)

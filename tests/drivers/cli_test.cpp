@@ -10,11 +10,14 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "tests/support/program_launcher.h"
+#include "tests/support/rig_cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kRig = std::string(RIG_BINARY_DIR) + "/tools/rig/rig";
+const std::string kRig = rig::testing::rigBinary();
 
 class RigCli : public ::testing::Test {
  protected:
@@ -36,7 +39,8 @@ class RigCli : public ::testing::Test {
   // Runs rig with `arguments`; returns its exit code, stderr in `errors`.
   int rig(const std::string& arguments, std::string* errors = nullptr) {
     const std::string err = dir_ + "/stderr.txt";
-    const int status = std::system((kRig + " " + arguments + " >/dev/null 2>" + err).c_str());
+    const int status = std::system(
+        (rig::testing::shellCommand(kRig) + " " + arguments + " >/dev/null 2>" + err).c_str());
     if (errors) {
       std::ifstream in(err);
       errors->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

@@ -6,7 +6,7 @@ target_compile_definitions(rigd_logic_test PRIVATE
   RIGD_CONF_EXAMPLE="${CMAKE_SOURCE_DIR}/firmware/rigd/rigd.conf.example")
 add_library(rigd_test_fixture STATIC rigd_fixture.cpp)
 target_link_libraries(rigd_test_fixture PUBLIC rig_daemon opencv_imgcodecs opencv_imgproc
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json rig_test_support)
 target_compile_definitions(rigd_test_fixture PRIVATE RIG_BINARY_DIR="${CMAKE_BINARY_DIR}")
 rig_add_test(rigd_daemon_test
   SOURCES daemon_test.cpp

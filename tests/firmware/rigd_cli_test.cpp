@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "tests/firmware/rigd_fixture.h"
+#include "tests/support/program_launcher.h"
 
 namespace {
 
@@ -33,10 +34,18 @@ CommandRun run(const std::string& command) {
   return r;
 }
 
+// The programs as shell command starts (through the emulator when cross-built).
+std::string rigdCommand() {
+  return rig::testing::shellCommand(rig::testing::rigdBinary());
+}
+std::string rigctlCommand() {
+  return rig::testing::shellCommand(rig::testing::rigctlBinary());
+}
+
 TEST(RigdCli, BadConfigIsRefusedWithItsLine) {
   TempDir dir("badconf");
   std::ofstream(dir / "rigd.conf") << "# test\nstorage = /tmp\nqueue.limit = many\n";
-  const CommandRun r = run(rig::testing::rigdBinary() + " --config " + (dir / "rigd.conf"));
+  const CommandRun r = run(rigdCommand() + " --config " + (dir / "rigd.conf"));
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_EQ(r.output, "rigd: " + (dir / "rigd.conf") +
                           ":3: key 'queue.limit': 'many' is not a whole number\n");
@@ -45,7 +54,7 @@ TEST(RigdCli, BadConfigIsRefusedWithItsLine) {
 TEST(RigdCli, MissingCamerasAreRefused) {
   TempDir dir("nocams");
   std::ofstream(dir / "rigd.conf") << "storage = /tmp\n";
-  const CommandRun r = run(rig::testing::rigdBinary() + " --config " + (dir / "rigd.conf"));
+  const CommandRun r = run(rigdCommand() + " --config " + (dir / "rigd.conf"));
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("key 'camera.top' is missing"), std::string::npos) << r.output;
 }
@@ -56,9 +65,8 @@ TEST(RigdCli, ReplayRunsTheDaemonAndSaysWhereTheCapturesAre) {
   spec.frames = 30;
   spec.pressesAtMs = {700};
   rig::testing::writeRecording(dir / "rec", spec);
-  const CommandRun r =
-      run(rig::testing::rigdBinary() + " --replay " + (dir / "rec") + " --storage " +
-          (dir / "store") + " --size 128x64 --model none --speed 2 2>/dev/null");
+  const CommandRun r = run(rigdCommand() + " --replay " + (dir / "rec") + " --storage " +
+                           (dir / "store") + " --size 128x64 --model none --speed 2 2>/dev/null");
   EXPECT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("(1 presses): 1 capture(s) stored this run; 1 in " + (dir / "store") +
                           "/captures (last: " + (dir / "store") + "/captures/"),
@@ -67,9 +75,8 @@ TEST(RigdCli, ReplayRunsTheDaemonAndSaysWhereTheCapturesAre) {
 }
 
 TEST(RigdCli, RigctlExitCodes) {
-  EXPECT_EQ(run(rig::testing::rigctlBinary() + " explode").exitCode, 2);
-  const CommandRun absent =
-      run(rig::testing::rigctlBinary() + " --socket /nonexistent/rigd.sock status");
+  EXPECT_EQ(run(rigctlCommand() + " explode").exitCode, 2);
+  const CommandRun absent = run(rigctlCommand() + " --socket /nonexistent/rigd.sock status");
   EXPECT_EQ(absent.exitCode, 1);
   EXPECT_NE(absent.output.find("rigd is not answering on /nonexistent/rigd.sock"),
             std::string::npos)
@@ -91,15 +98,16 @@ TEST(RigdCli, NotifiesSystemdReadyStatusAndWatchdog) {
   timeval timeout{0, 200000};
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
 
+  // The emulator, when there, runs rigd in the same process, so WATCHDOG_PID still names it.
+  const rig::testing::ProgramArgv rigd(
+      rig::testing::rigdBinary(),
+      {"--replay", dir / "rec", "--storage", dir / "store", "--size", "128x64", "--model", "none"});
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
     ::setenv("WATCHDOG_USEC", "400000", 1);  // 0.4 s: a ping at least every 0.2 s
     ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
-    const std::string binary = rig::testing::rigdBinary();
-    const std::string rec = dir / "rec", store = dir / "store";
-    ::execl(binary.c_str(), binary.c_str(), "--replay", rec.c_str(), "--storage", store.c_str(),
-            "--size", "128x64", "--model", "none", static_cast<char*>(nullptr));
+    rig::testing::execProgram(rigd);
     ::_exit(127);
   }
   std::vector<std::string> messages;

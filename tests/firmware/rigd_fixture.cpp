@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "firmware/rigd/daemon_log.h"
+#include "tests/support/program_launcher.h"
 
 namespace rig::testing {
 
@@ -183,12 +184,7 @@ std::string rigctlBinary() {
 }
 
 pid_t spawnRigd(const std::vector<std::string>& arguments, const std::string& logFile) {
-  const std::string binary = rigdBinary();
-  std::vector<std::string> args = {binary};
-  args.insert(args.end(), arguments.begin(), arguments.end());
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  const ProgramArgv argv(rigdBinary(), arguments);
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int out = ::open(logFile.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
@@ -196,7 +192,7 @@ pid_t spawnRigd(const std::vector<std::string>& arguments, const std::string& lo
       ::dup2(out, 1);
       ::dup2(out, 2);
     }
-    ::execv(binary.c_str(), argv.data());
+    execProgram(argv);
     ::_exit(127);
   }
   return pid;

@@ -2,7 +2,7 @@
 # of the shipped models on lrg360 (float vs int8; skips without ../shared/data).
 rig_add_test(rnnet_input_tests
   SOURCES depth_normals_test.cpp cli_test.cpp
-  LIBS rig_rnnet rig_core nlohmann_json::nlohmann_json)
+  LIBS rig_rnnet rig_core nlohmann_json::nlohmann_json rig_test_support)
 target_compile_definitions(rnnet_input_tests PRIVATE RIG_MODELS_DIR="${CMAKE_SOURCE_DIR}/models"
   RIG_RNNET_QUALITY_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 

@@ -11,34 +11,17 @@
 #include <fstream>
 
 #include "pipeline/core/image_io.h"
+#include "tests/support/rig_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kRig = std::string(RIG_BINARY_DIR) + "/tools/rig/rig";
+using rig::testing::RigRun;
+using rig::testing::runRig;
+
+const std::string kRig = rig::testing::rigBinary();
 const fs::path kInt8Model = fs::path(RIG_MODELS_DIR) / "rnnet-v1-int8.rnm";
-
-struct RigRun {
-  int exitCode = -1;
-  std::string output;
-};
-
-RigRun runRig(const std::string& arguments) {
-  RigRun run;
-  FILE* pipe = ::popen((kRig + " " + arguments + " 2>&1").c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 512> buffer;
-  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-    run.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
-
-size_t lines(const std::string& s) {
-  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
-}
 
 class RnnetCli : public ::testing::Test {
  protected:
@@ -89,7 +72,7 @@ TEST_F(RnnetCli, MissingModelIsOneErrorLine) {
   const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
                             " --model " + in("none.rnm") + " --out " + in("out"));
   EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(lines(run.output), 1u) << run.output;
+  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
   EXPECT_NE(run.output.find("none.rnm"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(in("out")));
 }
@@ -99,7 +82,7 @@ TEST_F(RnnetCli, CorruptModelIsOneErrorLine) {
   const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
                             " --model " + in("bad.rnm") + " --out " + in("out"));
   EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(lines(run.output), 1u) << run.output;
+  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
   EXPECT_NE(run.output.find("bad.rnm"), std::string::npos) << run.output;
 }
 
@@ -108,7 +91,7 @@ TEST_F(RnnetCli, SizeMismatchIsOneErrorLine) {
   const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("small_depth.exr") +
                             " --out " + in("out"));
   EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(lines(run.output), 1u) << run.output;
+  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
   EXPECT_NE(run.output.find("small_depth.exr"), std::string::npos) << run.output;
 }
 
@@ -117,7 +100,7 @@ TEST_F(RnnetCli, MissingTopIsOneErrorLine) {
   const RigRun run = runRig("rnnet --top " + in("absent.png") + " --depth " + in("depth.exr") +
                             " --out " + in("out"));
   EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(lines(run.output), 1u) << run.output;
+  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
   EXPECT_NE(run.output.find("absent.png"), std::string::npos) << run.output;
 }
 

@@ -17,6 +17,7 @@
 
 #include "firmware/storage/capture_store.h"
 #include "tests/storage/temp_dir.h"
+#include "tests/support/program_launcher.h"
 
 namespace rig::storage {
 namespace {
@@ -32,13 +33,15 @@ struct HelperRun {
 HelperRun runHelper(const std::string& root, uint32_t seed, std::chrono::microseconds killAfter) {
   int pipeFds[2];
   if (::pipe2(pipeFds, O_CLOEXEC) != 0) std::abort();
-  std::string seedText = std::to_string(seed);
   bool drain = killAfter.count() < 0;
+  std::vector<std::string> arguments = {root, std::to_string(seed)};
+  if (drain) arguments.push_back("drain");
+  // Through the emulator when cross-built; it runs the helper in the process the kill hits.
+  const rig::testing::ProgramArgv helper(STORAGE_CRASH_HELPER, arguments);
   pid_t pid = ::fork();
   if (pid == 0) {
     ::dup2(pipeFds[1], STDOUT_FILENO);
-    ::execl(STORAGE_CRASH_HELPER, STORAGE_CRASH_HELPER, root.c_str(), seedText.c_str(),
-            drain ? "drain" : nullptr, nullptr);
+    rig::testing::execProgram(helper);
     ::_exit(127);
   }
   ::close(pipeFds[1]);

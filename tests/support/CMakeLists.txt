@@ -1,7 +1,14 @@
-# rig_test_support: helpers shared by test suites (running the `rig` binary).
-add_library(rig_test_support rig_cli.cpp)
+# rig_test_support: helpers shared by test suites (starting programs of this build, `rig`).
+add_library(rig_test_support program_launcher.cpp rig_cli.cpp)
 target_compile_definitions(rig_test_support PRIVATE RIG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+# A cross-built test runs under the emulator, and so must every program it starts.
 if(CMAKE_CROSSCOMPILING_EMULATOR)
+  foreach(word IN LISTS CMAKE_CROSSCOMPILING_EMULATOR)
+    if(word MATCHES " ")
+      message(FATAL_ERROR "CMAKE_CROSSCOMPILING_EMULATOR word '${word}' contains a space; "
+                          "tests/support/program_launcher.cpp splits the emulator on spaces")
+    endif()
+  endforeach()
   list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " rig_test_emulator)
   target_compile_definitions(rig_test_support PRIVATE RIG_TEST_EMULATOR="${rig_test_emulator}")
 endif()

@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdio>
 
+#include "tests/support/program_launcher.h"
+
 namespace rig::testing {
 
 std::string rigBinary() {
@@ -14,15 +16,9 @@ std::string rigBinary() {
 }
 
 RigRun runRig(const std::string& arguments) {
-  // A cross-built test runs under CMAKE_CROSSCOMPILING_EMULATOR, but the shell popen starts is
-  // the host's and cannot run the target's rig, so rig is started through the emulator too.
-#ifdef RIG_TEST_EMULATOR
-  const std::string launcher = std::string(RIG_TEST_EMULATOR) + " ";
-#else
-  const std::string launcher;
-#endif
+  // shellCommand puts the emulator in front when cross-built: popen's shell is the host's.
   RigRun run;
-  FILE* pipe = ::popen((launcher + rigBinary() + " " + arguments + " 2>&1").c_str(), "r");
+  FILE* pipe = ::popen((shellCommand(rigBinary()) + " " + arguments + " 2>&1").c_str(), "r");
   if (!pipe) return run;
   std::array<char, 512> buffer;
   while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) {

@@ -12,7 +12,8 @@ struct RigRun {
 
 // The `rig` binary of this build tree.
 std::string rigBinary();
-// Runs `rig <arguments>` through the shell (arguments are passed as written).
+// Runs `rig <arguments>` through the shell (arguments are passed as written), through the
+// emulator when cross-built (tests/support/program_launcher.h).
 RigRun runRig(const std::string& arguments);
 // Number of lines in `text` (a one-line error has exactly one).
 size_t lineCount(const std::string& text);

@@ -9,6 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/program_launcher.h"
+#include "tests/support/rig_cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,8 +25,8 @@ CommandResult runRig(const std::string& arguments) {
   // Per process: ctest runs these tests in parallel processes.
   const fs::path errors =
       fs::temp_directory_path() / ("rig_synth_cli_stderr_" + std::to_string(::getpid()) + ".txt");
-  const std::string command = std::string(RIG_BINARY_DIR) + "/tools/rig/rig " + arguments +
-                              " >/dev/null 2>" + errors.string();
+  const std::string command = rig::testing::shellCommand(rig::testing::rigBinary()) + " " +
+                              arguments + " >/dev/null 2>" + errors.string();
   const int status = std::system(command.c_str());
   std::ifstream in(errors);
   CommandResult run{WIFEXITED(status) ? WEXITSTATUS(status) : -1,
