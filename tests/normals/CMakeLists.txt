@@ -4,4 +4,4 @@ rig_add_test(normals_tests
   LIBS rig_normals rig_core)
 rig_add_test(normals_process_tests
   SOURCES process_normals_test.cpp
-  LIBS rig_process rig_synth rig_eval rig_normals rig_core)
+  LIBS rig_process rig_test_rooms rig_eval rig_normals rig_core)

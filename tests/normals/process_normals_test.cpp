@@ -1,41 +1,29 @@
 // rig process with the Manhattan normals and with known geometry, on a rendered room.
 #include <gtest/gtest.h>
 
-#include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
 #include "pipeline/process/process.h"
+#include "tests/support/rendered_room.h"
 #include "tools/eval/metrics.h"
-#include "tools/synth/synth.h"
 
 namespace rig::process {
 namespace {
 
 class ProcessNormals : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    synth::SynthOptions options;
-    options.seed = 5;
-    options.width = 256;
-    options.height = 128;
-    room_ = new synth::SynthResult(synth::synthesize(options));
-  }
+  static void SetUpTestSuite() { rendered_ = new test::RenderedRoom(5, 256, 128); }
   static void TearDownTestSuite() {
-    delete room_;
-    room_ = nullptr;
+    delete rendered_;
+    rendered_ = nullptr;
   }
-  static Capture capture() {
-    Capture c;
-    c.top = linearToSrgb8(room_->top.radiance * room_->exposure);
-    c.bottom = linearToSrgb8(room_->bottom.radiance * room_->exposure);
-    c.baseline = 0.2;
-    return c;
-  }
+  static Capture capture() { return rendered_->capture(); }
   static double normalError(const ProcessResult& result) {
-    return eval::normalMaeDegrees(result.normal, room_->top.normal, eval::Region::Full);
+    return eval::normalMaeDegrees(result.normal, room().top.normal, eval::Region::Full);
   }
-  static synth::SynthResult* room_;
+  static const synth::SynthResult& room() { return rendered_->room(); }
+  static test::RenderedRoom* rendered_;
 };
-synth::SynthResult* ProcessNormals::room_ = nullptr;
+test::RenderedRoom* ProcessNormals::rendered_ = nullptr;
 
 TEST_F(ProcessNormals, ManhattanSnappingLowersTheStereoNormalError) {
   ProcessOptions options;
@@ -49,10 +37,10 @@ TEST_F(ProcessNormals, ManhattanSnappingLowersTheStereoNormalError) {
 
 TEST_F(ProcessNormals, KnownGeometryReplacesTheEstimates) {
   Capture c = capture();
-  c.depth = room_->top.depth.clone();
-  c.normal = room_->top.normal.clone();
+  c.depth = room().top.depth.clone();
+  c.normal = room().top.normal.clone();
   const ProcessResult result = processCapture(c, nullptr, ProcessOptions{});
-  EXPECT_EQ(cv::norm(result.depth.depth, room_->top.depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(result.depth.depth, room().top.depth, cv::NORM_INF), 0.0);
   EXPECT_LT(normalError(result), 1e-3);
   EXPECT_EQ(result.normalSource, "given");
   c.depth = cv::Mat(64, 128, CV_32F, cv::Scalar(1.f));

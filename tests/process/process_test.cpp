@@ -3,10 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
+#include "tests/support/rendered_room.h"
 #include "tools/eval/metrics.h"
-#include "tools/synth/synth.h"
 
 namespace rig::process {
 namespace {
@@ -17,27 +16,16 @@ bool allFinite(const cv::Mat& m) {
 
 class ProcessRoom : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    synth::SynthOptions options;
-    options.seed = 11;
-    options.width = 256;
-    options.height = 128;
-    room_ = new synth::SynthResult(synth::synthesize(options));
-  }
+  static void SetUpTestSuite() { rendered_ = new test::RenderedRoom(11, 256, 128); }
   static void TearDownTestSuite() {
-    delete room_;
-    room_ = nullptr;
+    delete rendered_;
+    rendered_ = nullptr;
   }
-  static Capture capture() {
-    Capture c;
-    c.top = linearToSrgb8(room_->top.radiance * room_->exposure);
-    c.bottom = linearToSrgb8(room_->bottom.radiance * room_->exposure);
-    c.baseline = 0.2;
-    return c;
-  }
-  static synth::SynthResult* room_;
+  static Capture capture() { return rendered_->capture(); }
+  static const synth::SynthResult& room() { return rendered_->room(); }
+  static test::RenderedRoom* rendered_;
 };
-synth::SynthResult* ProcessRoom::room_ = nullptr;
+test::RenderedRoom* ProcessRoom::rendered_ = nullptr;
 
 TEST_F(ProcessRoom, ProducesEveryOutputFiniteAndPlausible) {
   std::vector<std::string> stages;
@@ -55,10 +43,10 @@ TEST_F(ProcessRoom, ProducesEveryOutputFiniteAndPlausible) {
   }
   // Depth from stereo and normals from that depth, against the renderer's ground truth.
   const eval::DepthScores depth =
-      eval::depthScores(result.depth.depth, room_->top.depth, eval::Region::Mid);
+      eval::depthScores(result.depth.depth, room().top.depth, eval::Region::Mid);
   EXPECT_LT(depth.absRel, 0.1);
   EXPECT_GT(depth.delta1, 0.9);
-  EXPECT_LT(eval::normalMaeDegrees(result.normal, room_->top.normal, eval::Region::Mid), 30.0);
+  EXPECT_LT(eval::normalMaeDegrees(result.normal, room().top.normal, eval::Region::Mid), 30.0);
   // Refinement lowers its energy.
   ASSERT_GE(result.refineEnergy.size(), 2u);
   EXPECT_LT(result.refineEnergy.back(), result.refineEnergy.front());

@@ -12,3 +12,6 @@ if(CMAKE_CROSSCOMPILING_EMULATOR)
   list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " rig_test_emulator)
   target_compile_definitions(rig_test_support PRIVATE RIG_TEST_EMULATOR="${rig_test_emulator}")
 endif()
+# A rendered rig synth room and its capture, for the pipeline suites.
+add_library(rig_test_rooms rendered_room.cpp)
+target_link_libraries(rig_test_rooms PUBLIC rig_process rig_synth rig_core)

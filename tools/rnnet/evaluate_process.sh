@@ -3,7 +3,8 @@
 # bottom.png (baseline from scene.json, else 0.20 m), then `rig eval` per room; mean over rooms.
 # usage: evaluate_process.sh RIG ROOMS_DIR OUT_DIR [rig process options, e.g. --model M]
 # Prints one JSON line: rooms, normal MAE full/mid (degrees), refined and coarse reflectance
-# sMSE full/mid, depth AbsRel mid. Rooms without bottom.png are skipped.
+# sMSE full/mid, depth AbsRel mid. Rooms without bottom.png are skipped; each room's progress
+# goes to OUT_DIR/<room>.log (shown if rig process fails).
 set -euo pipefail
 rig=${1:?rig binary}; rooms=${2:?rooms dir}; out=${3:?output dir}; shift 3
 mkdir -p "$out"
@@ -18,7 +19,7 @@ for room in "$rooms"/*/; do
   fi
   rm -rf "$out/$name"
   "$rig" process --quiet --top "$room/top.png" --bottom "$room/bottom.png" --baseline "$baseline" \
-    "$@" --out "$out/$name"
+    "$@" --out "$out/$name" 2>"$out/$name.log" || { cat "$out/$name.log" >&2; exit 1; }
   "$rig" eval --gt "$room" --pred "$out/$name" --json "$out/$name.json" >/dev/null
 done
 /usr/bin/python3 - "$out" <<'PY'
