@@ -341,6 +341,21 @@ int uniformInt(std::mt19937& rng, int low, int high) {
   return low + static_cast<int>(rng() % span);
 }
 
+Eigen::Vector2d uniform2(std::mt19937& rng, const Eigen::Vector2d& low,
+                         const Eigen::Vector2d& high) {
+  const double y = uniform(rng, low.y(), high.y());
+  const double x = uniform(rng, low.x(), high.x());
+  return {x, y};
+}
+
+Eigen::Vector3d uniform3(std::mt19937& rng, const Eigen::Vector3d& low,
+                         const Eigen::Vector3d& high) {
+  const double z = uniform(rng, low.z(), high.z());
+  const double y = uniform(rng, low.y(), high.y());
+  const double x = uniform(rng, low.x(), high.x());
+  return {x, y, z};
+}
+
 Material randomWallMaterial(std::mt19937& rng) {
   const Eigen::Vector3d paintColour = linear(pick(rng, kWallPaints));
   const double choice = uniform(rng);
@@ -371,8 +386,10 @@ Material randomFloorMaterial(std::mt19937& rng) {
                 uniform(rng, 0.25, 0.6), rng);
   }
   if (choice < 0.85) {
-    return make("carpet", Pattern::Carpet, linear(pick(rng, kFabrics)), linear(pick(rng, kFabrics)),
-                1, rng);
+    // One draw per statement (argument order is unspecified; see uniform2).
+    const Eigen::Vector3d second = linear(pick(rng, kFabrics));
+    const Eigen::Vector3d first = linear(pick(rng, kFabrics));
+    return make("carpet", Pattern::Carpet, first, second, 1, rng);
   }
   const Eigen::Vector3d a = linear(pick(rng, kWallPaints));
   return make("marble floor", Pattern::Marble, a, a * 0.5, uniform(rng, 0.3, 0.8), rng);
@@ -397,11 +414,11 @@ Material randomWoodMaterial(std::mt19937& rng) {
 Material randomFabricMaterial(std::mt19937& rng) {
   const Eigen::Vector3d base = linear(pick(rng, kFabrics));
   if (uniform(rng) < 0.2) {
-    return make("fabric checks", Pattern::Checkers, base, linear(pick(rng, kFabrics)),
-                uniform(rng, 0.05, 0.15), rng);
+    const double scale = uniform(rng, 0.05, 0.15);  // drawn before the colour, as on x86-64
+    return make("fabric checks", Pattern::Checkers, base, linear(pick(rng, kFabrics)), scale, rng);
   }
-  return make("fabric", Pattern::Fabric, base, linear(pick(rng, kFabrics)),
-              uniform(rng, 0.008, 0.016), rng);
+  const double scale = uniform(rng, 0.008, 0.016);
+  return make("fabric", Pattern::Fabric, base, linear(pick(rng, kFabrics)), scale, rng);
 }
 
 Material randomPaintedMaterial(std::mt19937& rng) {

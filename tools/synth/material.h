@@ -57,4 +57,13 @@ Material plainMaterial(const std::string& name, const Eigen::Vector3d& colour);
 double uniform(std::mt19937& rng, double low = 0.0, double high = 1.0);
 int uniformInt(std::mt19937& rng, int low, int high);  // inclusive
 
+// Uniform points in a box. Draws inside one call's or constructor's arguments happen in an
+// unspecified order (GCC 12: right to left on x86-64, left to right on aarch64), which gave a
+// seed different rooms on the two; these draw in a fixed order, the last component first (what
+// x86-64 builds always did, so every seed keeps its room there).
+Eigen::Vector2d uniform2(std::mt19937& rng, const Eigen::Vector2d& low,
+                         const Eigen::Vector2d& high);
+Eigen::Vector3d uniform3(std::mt19937& rng, const Eigen::Vector3d& low,
+                         const Eigen::Vector3d& high);
+
 }  // namespace rig::synth

@@ -168,8 +168,7 @@ class RoomBuilder {
   bool findFloorSpot(double halfX, double halfZ, Placement& at, bool anyYaw) {
     const Room& room = scene_.room;
     for (int attempt = 0; attempt < 60; ++attempt) {
-      const Vector2d p(uniform(rng_, bounds_.first.x(), bounds_.second.x()),
-                       uniform(rng_, bounds_.first.y(), bounds_.second.y()));
+      const Vector2d p = uniform2(rng_, bounds_.first, bounds_.second);
       const double yaw = anyYaw ? uniform(rng_, 0, 2 * kPi) : uniformInt(rng_, 0, 3) * kPi / 2;
       Placement candidate;
       candidate.frame = yawFrame(yaw);
@@ -223,7 +222,7 @@ class RoomBuilder {
     room.outline = outline;
     Vector2d camera(width / 2, depth / 2);
     for (int attempt = 0; attempt < 200; ++attempt) {
-      const Vector2d c(uniform(rng_, 1.0, width - 1.0), uniform(rng_, 1.0, depth - 1.0));
+      const Vector2d c = uniform2(rng_, Vector2d(1.0, 1.0), Vector2d(width - 1.0, depth - 1.0));
       if (room.containsPlan(c, 1.0)) {
         camera = c;
         break;
@@ -299,14 +298,12 @@ class RoomBuilder {
   void addCeilingLights() {
     const Room& room = scene_.room;
     const int count = uniformInt(rng_, 1, 3);
-    const Vector3d warm(uniform(rng_, 0.9, 1.0), uniform(rng_, 0.85, 0.95),
-                        uniform(rng_, 0.7, 0.9));
+    const Vector3d warm = uniform3(rng_, Vector3d(0.9, 0.85, 0.7), Vector3d(1.0, 0.95, 0.9));
     const double radiance = uniform(rng_, 6.0, 14.0);
     for (int i = 0; i < count; ++i) {
       const double hx = uniform(rng_, 0.15, 0.6), hz = uniform(rng_, 0.15, 0.35);
       for (int attempt = 0; attempt < 40; ++attempt) {
-        const Vector2d c(uniform(rng_, bounds_.first.x(), bounds_.second.x()),
-                         uniform(rng_, bounds_.first.y(), bounds_.second.y()));
+        const Vector2d c = uniform2(rng_, bounds_.first, bounds_.second);
         if (!room.containsPlan(c, std::max(hx, hz) + 0.4)) continue;
         SceneObject object;
         object.type = "ceiling light";
@@ -378,7 +375,8 @@ class RoomBuilder {
     const int frameM =
         material(uniform(rng_) < 0.7 ? plainMaterial("window frame", {0.8, 0.8, 0.78})
                                      : randomWoodMaterial(rng_));
-    const Vector3d sky(uniform(rng_, 0.75, 0.9), uniform(rng_, 0.85, 0.95), 1.0);
+    const Vector2d skyRg = uniform2(rng_, Vector2d(0.75, 0.85), Vector2d(0.9, 0.95));
+    const Vector3d sky(skyRg.x(), skyRg.y(), 1.0);
     const double radiance = uniform(rng_, 3.0, 9.0);
     Primitive glass;
     glass.shape = Shape::Quad;
@@ -404,8 +402,7 @@ class RoomBuilder {
     const double hx = uniform(rng_, 0.6, 1.4), hz = uniform(rng_, 0.5, 1.0);
     const Room& room = scene_.room;
     for (int attempt = 0; attempt < 30; ++attempt) {
-      const Vector2d c(uniform(rng_, bounds_.first.x(), bounds_.second.x()),
-                       uniform(rng_, bounds_.first.y(), bounds_.second.y()));
+      const Vector2d c = uniform2(rng_, bounds_.first, bounds_.second);
       if (!room.containsPlan(c, std::max(hx, hz) + 0.1)) continue;
       Placement at;
       at.origin = Vector3d(c.x(), room.floorY, c.y());

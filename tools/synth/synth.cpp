@@ -96,7 +96,7 @@ DualFisheye lensesFor(const FisheyeSpec& spec, int lensSize, std::mt19937& rng) 
     return Eigen::Vector2d(r * std::cos(angle), r * std::sin(angle));
   };
   auto tilt = [&] {
-    const Vector3d axis(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+    const Vector3d axis = uniform3(rng, Vector3d::Constant(-1), Vector3d::Constant(1));
     const double angle = uniform(rng, 0, spec.misalignmentDegrees) * kPi / 180.0;
     return Vector3d(axis.normalized() * angle);
   };
