@@ -19,7 +19,7 @@ for room in "$rooms"/*/; do
   fi
   rm -rf "$out/$name"
   "$rig" process --quiet --top "$room/top.png" --bottom "$room/bottom.png" --baseline "$baseline" \
-    "$@" --out "$out/$name" 2>"$out/$name.log" || { cat "$out/$name.log" >&2; exit 1; }
+    "$@" --out "$out/$name" >"$out/$name.log" 2>&1 || { cat "$out/$name.log" >&2; exit 1; }
   "$rig" eval --gt "$room" --pred "$out/$name" --json "$out/$name.json" >/dev/null
 done
 /usr/bin/python3 - "$out" <<'PY'
