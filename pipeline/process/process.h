@@ -31,10 +31,21 @@ struct Capture {
   cv::Mat normal;
 };
 
+// The refinement as the pipeline runs it. The pull towards the starting R and S is stronger
+// than the library's default (0.5, chosen from degraded ground-truth starts): RN-Net's start is
+// better than what the data term with our shading can tell. Measured end to end with the
+// shipped net on 20 held-out rig synth rooms (pipeline/refine/README.md): mu = 8 was the best of
+// 0.5, 2, 8 and 32 (at 8 and 32 refinement lowers the net's sMSE, at 0.5 and 2 it raises it).
+inline refine::RefineOptions pipelineRefineOptions() {
+  refine::RefineOptions options;
+  options.pull = 8.f;
+  return options;
+}
+
 struct ProcessOptions {
   depth::DepthOptions depth;
   shading::ShadingOptions shading;
-  refine::RefineOptions refine;
+  refine::RefineOptions refine = pipelineRefineOptions();
   // Snap the normals (RN-Net's, or the depth's without a model) onto the room's floor/ceiling
   // and wall axes where the image agrees (pipeline/normals/manhattan.h).
   bool manhattanNormals = true;

@@ -86,7 +86,7 @@ int runProcess(int argc, char** argv) {
       .value("coarse", "net|shading|blend",
              "refinement start: RN-Net reflectance, image / shading, or their geometric mean",
              "net")
-      .value("refine-pull", "MU", "refinement pull towards the starting R and S")
+      .value("refine-pull", "MU", "refinement pull towards the starting R and S (default 8)")
       .value("refine-lambda1", "L", "refinement TV weight on the reflectance")
       .value("refine-lambda2", "L", "refinement smoothness weight on the shading")
       .value("manhattan-window", "PX", "Manhattan voting window at 512 rows (odd)", "61")
