@@ -12,3 +12,16 @@ rig_add_test(rnnet_shipped_quality_tests
   LABELS slow)
 target_compile_definitions(rnnet_shipped_quality_tests PRIVATE
   RIG_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+
+# The training data's augmentations (tools/rnnet/test_dataset.py), label "training": only where
+# Python with torch is installed (the training tools' own dependency, not the firmware's).
+find_program(RIG_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(RIG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
+  execute_process(COMMAND ${RIG_PYTHON3} -c "import torch, cv2, numpy" RESULT_VARIABLE rig_torch_missing
+    OUTPUT_QUIET ERROR_QUIET)
+  if(rig_torch_missing EQUAL 0)
+    add_test(NAME RnnetTraining.DatasetAugmentations
+      COMMAND ${RIG_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/rnnet/test_dataset.py)
+    set_tests_properties(RnnetTraining.DatasetAugmentations PROPERTIES LABELS training)
+  endif()
+endif()
