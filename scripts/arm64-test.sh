@@ -1,8 +1,11 @@
 #!/bin/sh
 # Cross-builds for arm64 and runs the tests under qemu-aarch64-static, the int8 kernels on CPU
-# models with and without the dot-product extension; with --package also the arm64 .deb.
+# models with and without the dot-product extension. By default only the tests of the
+# architecture-specific code (core, RN-Net: what CI runs); --full builds the whole tree and runs
+# the whole unit suite under qemu (about 25-40 min on 2 cores); --package also makes the arm64
+# .deb and runs the packaged rig on a small room (scripts/arm64-package.sh).
 #
-# Usage: scripts/arm64-test.sh [--package] [TARGET...]   (default: core_tests rnnet_tests)
+# Usage: scripts/arm64-test.sh [--full] [--package] [TARGET...]   (default: core_tests rnnet_tests)
 # Environment: RIG_ARM64_SYSROOT (default /work/arm64-sysroot), RIG_ARM64_BUILD (default
 # build-arm64 in the repository), RIG_JOBS (default: the number of CPUs).
 set -eu
@@ -12,11 +15,18 @@ sysroot=${RIG_ARM64_SYSROOT:-/work/arm64-sysroot}
 build=${RIG_ARM64_BUILD:-$repo/build-arm64}
 jobs=${RIG_JOBS:-$(nproc)}
 package=0
-if [ "${1:-}" = --package ]; then
-  package=1
+full=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --package) package=1 ;;
+    --full) full=1 ;;
+    --*) echo "arm64-test: unknown option $1" >&2 && exit 2 ;;
+    *) break ;;
+  esac
   shift
-fi
+done
 targets=${*:-core_tests rnnet_tests}
+[ "$full" = 1 ] && targets=all
 
 sh "$repo/scripts/arm64-sysroot.sh" "$sysroot"
 
@@ -28,7 +38,7 @@ command -v ccache >/dev/null &&
 cmake -S "$repo" -B "$build" -G Ninja -DRIG_WERROR=ON $launcher \
   -DCMAKE_TOOLCHAIN_FILE="$repo/cmake/toolchain-aarch64.cmake" -DRIG_ARM64_SYSROOT="$sysroot"
 # The package needs every installed program (rigd and rigctl only where the tree has them).
-if [ "$package" = 1 ]; then
+if [ "$package" = 1 ] && [ "$full" = 0 ]; then
   for exe in rig rigd rigctl; do
     ninja -C "$build" -t query "$exe" >/dev/null 2>&1 && targets="$targets $exe"
   done
@@ -37,8 +47,27 @@ fi
 ninja -C "$build" -j "$jobs" $targets
 
 # ctest runs every test that was built through CMAKE_CROSSCOMPILING_EMULATOR (qemu -cpu max);
-# tests of targets not built here are only placeholders, so they are left out.
-(cd "$build" && ctest -j "$jobs" -L unit --output-on-failure -E '_NOT_BUILT')
+# tests of targets not built here are only placeholders, so they are left out. Timeouts are
+# the native ones scaled for emulation (tests/CMakeLists.txt).
+# Without --full only the tests defined in the TARGETs' folders (ctest run in a sub-folder of
+# the build runs that folder's tests), so a build folder where the whole tree was built once
+# does not run the whole suite in CI.
+dirs=$build
+if [ "$full" = 0 ]; then
+  dirs=$(for target in $targets; do
+    find "$build/tests" -name "$target" -type f -perm -u+x -exec dirname {} \;
+  done | sort -u)
+fi
+# Left out under emulation (RIG_ARM64_EXCLUDE, a ctest -E regex, replaces the list): rigd's
+# calibration-mode test hangs under qemu (3 s of CPU in 400 s; it passes natively in 4 s; not
+# diagnosed, docs/arm64.md), and would sit out its whole scaled timeout.
+exclude=${RIG_ARM64_EXCLUDE-Rigd.CalibrationModeKeepsShotsAndRefusesAFailedSolve}
+[ -n "$exclude" ] && echo "left out under emulation: $exclude"
+start=$(date +%s)
+for dir in $dirs; do
+  (cd "$dir" && ctest -j "$jobs" -L unit --output-on-failure -E "_NOT_BUILT${exclude:+|$exclude}")
+done
+echo "unit tests under qemu: $(($(date +%s) - start)) s wall"
 
 # The NEON kernels are chosen at run time from HWCAP, so each CPU model exercises a different
 # set: cortex-a72 has plain NEON only, cortex-a76 and max also have SDOT. Each must match the
