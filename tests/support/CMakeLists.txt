@@ -15,3 +15,4 @@ endif()
 # A rendered rig synth room and its capture, for the pipeline suites.
 add_library(rig_test_rooms rendered_room.cpp)
 target_link_libraries(rig_test_rooms PUBLIC rig_process rig_synth rig_core)
+rig_add_test(program_launcher_test SOURCES program_launcher_test.cpp LIBS rig_test_support)
