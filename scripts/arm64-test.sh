@@ -58,10 +58,9 @@ if [ "$full" = 0 ]; then
     find "$build/tests" -name "$target" -type f -perm -u+x -exec dirname {} \;
   done | sort -u)
 fi
-# Left out under emulation (RIG_ARM64_EXCLUDE, a ctest -E regex, replaces the list): rigd's
-# calibration-mode test hangs under qemu (3 s of CPU in 400 s; it passes natively in 4 s; not
-# diagnosed, docs/arm64.md), and would sit out its whole scaled timeout.
-exclude=${RIG_ARM64_EXCLUDE-Rigd.CalibrationModeKeepsShotsAndRefusesAFailedSolve}
+# RIG_ARM64_EXCLUDE (a ctest -E regex) leaves tests out under emulation, e.g. one that hangs
+# and would sit out its whole scaled timeout (docs/arm64.md); none by default.
+exclude=${RIG_ARM64_EXCLUDE:-}
 [ -n "$exclude" ] && echo "left out under emulation: $exclude"
 start=$(date +%s)
 for dir in $dirs; do
