@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <deque>
 #include <filesystem>
 #include <random>
 #include <set>
@@ -113,6 +115,13 @@ TEST(StorageCrash, KillNineAtRandomMomentsLosesNothing) {
                 static_cast<long long>(startup.count()), static_cast<long long>(cycle.count()));
     maxDelay = startup + std::max(microseconds(2000), 12 * cycle);
   }
+  // Under load (or under emulation beside other tests) a start can take longer than the one
+  // measured above; then nearly every kill lands before the helper has done anything and the
+  // loop never reaches its commits. When 19 of the last 20 kills came before the helper's first
+  // line (natively about 60 % do: the start is part of the window on purpose), the window widens
+  // by 10 %, up to 8 times the measured one.
+  const microseconds measuredMaxDelay = maxDelay;
+  std::deque<bool> recentSilent;
   std::uniform_int_distribution<long long> delayUs(0, maxDelay.count());
   StoreOptions options;
   options.root = root;
@@ -176,6 +185,14 @@ TEST(StorageCrash, KillNineAtRandomMomentsLosesNothing) {
     ASSERT_TRUE(WIFSIGNALED(result.status) && WTERMSIG(result.status) == SIGKILL)
         << "helper ended by itself, status " << result.status;
     ++kills;
+    recentSilent.push_back(result.lines.empty());
+    if (recentSilent.size() > 20) recentSilent.pop_front();
+    if (recentSilent.size() == 20 &&
+        std::count(recentSilent.begin(), recentSilent.end(), true) >= 19 &&
+        maxDelay < 8 * measuredMaxDelay) {
+      maxDelay = std::min(8 * measuredMaxDelay, maxDelay * 11 / 10);
+      delayUs = std::uniform_int_distribution<long long>(0, maxDelay.count());
+    }
     absorb(result);
     checkVisibleState();
     if (HasFatalFailure()) return;
