@@ -25,15 +25,4 @@ for room in "$rooms"/*/; do
     "${args[@]}" --out "$out/$name" >"$out/$name.log" 2>&1 || { cat "$out/$name.log" >&2; exit 1; }
   "$rig" eval --gt "$room" --pred "$out/$name" --json "$out/$name.json" >/dev/null
 done
-/usr/bin/python3 - "$out" <<'PY'
-import glob, json, sys
-rows = [json.load(open(p)) for p in sorted(glob.glob(sys.argv[1] + "/*.json"))]
-mean = lambda values: sum(values) / len(values)
-out = {"rooms": len(rows)}
-for region in ("full", "mid"):
-    out["normal_mae_deg_" + region] = round(mean([r["normal"]["mae_deg"][region] for r in rows]), 3)
-    out["refined_smse_" + region] = round(mean([r["reflectance"]["refined"]["smse"][region] for r in rows]), 5)
-    out["coarse_smse_" + region] = round(mean([r["reflectance"]["coarse"]["smse"][region] for r in rows]), 5)
-out["depth_abs_rel_mid"] = round(mean([r["depth"]["mid"]["abs_rel"] for r in rows]), 4)
-print(json.dumps(out))
-PY
+/usr/bin/python3 "$(dirname "$0")/mean_scores.py" "$out" --process

@@ -11,13 +11,4 @@ for room in "$rooms"/seed*; do
   "$rig" rnnet --top "$room/top.png" --depth "$room/depth.exr" "$@" --out "$out/$name" >/dev/null
   "$rig" eval --gt "$room" --pred "$out/$name" --json "$out/$name.json" >/dev/null
 done
-/usr/bin/python3 - "$out" <<'PY'
-import glob, json, sys
-rows = [json.load(open(p)) for p in sorted(glob.glob(sys.argv[1] + "/seed*.json"))]
-mean = lambda values: sum(values) / len(values)
-out = {"rooms": len(rows)}
-for region in ("full", "mid"):
-    out["normal_mae_deg_" + region] = round(mean([r["normal"]["mae_deg"][region] for r in rows]), 3)
-    out["reflectance_smse_" + region] = round(mean([r["reflectance"]["coarse"]["smse"][region] for r in rows]), 5)
-print(json.dumps(out))
-PY
+/usr/bin/python3 "$(dirname "$0")/mean_scores.py" "$out"
