@@ -88,6 +88,10 @@ int runSynth(int argc, char** argv) {
   rig::cli::Options options("synth", kSummary);
   options.required("out", "DIR", "output folder (written as DIR.partial, then renamed)")
       .value("seed", "N", "room seed, 0..4294967295", "1")
+      .value("style", "classic|dark",
+             "classic bright rooms, or the same layout as a dark modern interior (grey "
+             "concrete, dark wood, black furniture, uneven light)",
+             "classic")
       .value("size", "HxW", "equirect size of every image, W = 2H", "512x1024")
       .value("baseline", "M", "bottom camera at (0, M, 0) metres below the top one", "0.2")
       .value("exposure", "E",
@@ -115,6 +119,11 @@ int runSynth(int argc, char** argv) {
 
   rig::synth::SynthOptions synth;
   synth.seed = static_cast<uint32_t>(boundedInteger(options, "seed", 0, 4294967295L));
+  try {
+    synth.style = rig::synth::parseRoomStyle(options.text("style"));
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("--style: ") + e.what());
+  }
   const cv::Size size = options.equirectSize("size");
   if (size.height < 8) throw UsageError("--size: height must be at least 8");
   synth.width = size.width;

@@ -8,6 +8,7 @@ add_library(rig_synth
   primitive.cpp
   renderer.cpp
   room_generator.cpp
+  room_style.cpp
   scene.cpp
   synth.cpp
 )

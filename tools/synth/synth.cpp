@@ -144,6 +144,7 @@ SynthResult synthesize(const SynthOptions& options) {
   }
   SynthResult result;
   result.scene = generateRoom(options.seed, options.baseline);
+  if (options.style == RoomStyle::Dark) applyDarkInteriorStyle(*result.scene, options.seed);
   Scene& scene = *result.scene;
   if (options.board) {
     addBoard(scene, *options.board);
@@ -223,6 +224,7 @@ json sceneJson(const SynthResult& result, const SynthOptions& options) {
   json j;
   j["generator"] = "rig synth";
   j["seed"] = options.seed;
+  j["style"] = roomStyleName(options.style);
   j["size"] = {{"width", options.width}, {"height", options.height}};
   j["baseline"] = options.baseline;
   j["exposure"] = result.exposure;

@@ -13,6 +13,7 @@
 #include "tools/synth/fisheye.h"
 #include "tools/synth/lightmap.h"
 #include "tools/synth/renderer.h"
+#include "tools/synth/room_style.h"
 #include "tools/synth/scene.h"
 
 namespace rig::synth {
@@ -36,6 +37,7 @@ struct FisheyeSpec {
 
 struct SynthOptions {
   uint32_t seed = 1;
+  RoomStyle style = RoomStyle::Classic;
   int width = 1024, height = 512;
   double baseline = 0.2;
   std::optional<double> exposure;  // multiplier before sRGB encoding; default: automatic

@@ -1,0 +1,130 @@
+// Dark modern interior restyling of a generated room (see room_style.h).
+#include "tools/synth/room_style.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "pipeline/core/error.h"
+
+namespace rig::synth {
+
+namespace {
+
+using Eigen::Vector3d;
+
+// Linear albedo ranges, read off interiors like lrg360's bedroom: black lacquer and leather
+// reflect 1-4 %, dark-stained oak 4-15 %, concrete 20-45 %, white ceilings 70-85 %.
+Vector3d grey(double value, std::mt19937& rng, double tint) {
+  const Vector3d shift(uniform(rng, -tint, tint), uniform(rng, -tint, tint),
+                       uniform(rng, -tint, tint));
+  return (value * (Vector3d::Ones() + shift)).cwiseMax(0.0).cwiseMin(0.9);
+}
+
+Material patterned(const std::string& name, Pattern pattern, const Vector3d& base,
+                   const Vector3d& accent, double scale, std::mt19937& rng) {
+  Material m;
+  m.name = name;
+  m.pattern = pattern;
+  m.base = base.cwiseMin(0.9);
+  m.accent = accent.cwiseMin(0.9);
+  m.scale = scale;
+  m.seed = static_cast<uint32_t>(rng());
+  return m;
+}
+
+Material darkWall(const Material& original, std::mt19937& rng) {
+  const double choice = uniform(rng);
+  if (choice < 0.5) {
+    const Vector3d base = grey(uniform(rng, 0.18, 0.45), rng, 0.04);
+    return patterned("concrete", Pattern::Marble, base, base * uniform(rng, 0.55, 0.8),
+                     uniform(rng, 0.4, 1.5), rng);
+  }
+  if (choice < 0.8) {
+    return patterned("grey paint", Pattern::Paint, grey(uniform(rng, 0.12, 0.6), rng, 0.05),
+                     Vector3d::Zero(), 1, rng);
+  }
+  Material kept = original;  // the classic wall, greyed
+  kept.base = kept.base * 0.5 + Vector3d::Constant(kept.base.mean() * 0.5);
+  kept.accent = kept.accent * 0.5 + Vector3d::Constant(kept.accent.mean() * 0.5);
+  return kept;
+}
+
+Material darkFloor(const Material& original, std::mt19937& rng) {
+  const double choice = uniform(rng);
+  if (choice < 0.65) {
+    const Vector3d brown = Vector3d(0.11, 0.065, 0.035) * uniform(rng, 0.4, 2.2);
+    return patterned("dark planks", Pattern::Planks, brown, brown * uniform(rng, 0.4, 0.7),
+                     uniform(rng, 0.08, 0.2), rng);
+  }
+  if (choice < 0.85) {
+    const Vector3d base = grey(uniform(rng, 0.03, 0.2), rng, 0.05);
+    return patterned("dark tiles", Pattern::Tiles, base, base * uniform(rng, 0.5, 1.5),
+                     uniform(rng, 0.3, 0.8), rng);
+  }
+  return original;
+}
+
+bool isShellOrLight(const std::string& name) {
+  return name == "light housing" || name == "ceiling paint" || name == "ceiling boards";
+}
+
+// Furniture and fittings: many black or dark grey, the rest kept but often darker.
+Material darkFurniture(const Material& original, std::mt19937& rng) {
+  if (original.name.rfind("decor", 0) == 0 && uniform(rng) < 0.6) return original;
+  const double choice = uniform(rng);
+  if (choice < 0.4) {
+    return patterned("black", Pattern::Paint, grey(uniform(rng, 0.008, 0.04), rng, 0.15),
+                     Vector3d::Zero(), 1, rng);
+  }
+  if (choice < 0.6) {
+    return patterned("dark grey", Pattern::Paint, grey(uniform(rng, 0.04, 0.15), rng, 0.08),
+                     Vector3d::Zero(), 1, rng);
+  }
+  Material kept = original;
+  const double darker = uniform(rng, 0.3, 1.0);
+  kept.base *= darker;
+  kept.accent *= darker;
+  return kept;
+}
+
+}  // namespace
+
+const char* roomStyleName(RoomStyle style) {
+  return style == RoomStyle::Dark ? "dark" : "classic";
+}
+
+RoomStyle parseRoomStyle(const std::string& text) {
+  if (text == "classic") return RoomStyle::Classic;
+  if (text == "dark") return RoomStyle::Dark;
+  throw Error("room style '" + text + "' is not classic or dark");
+}
+
+void applyDarkInteriorStyle(Scene& scene, uint32_t seed) {
+  if (scene.materials.size() < 3) throw Error("dark style: the room has no shell materials");
+  std::mt19937 rng(seed ^ 0xda4c0b1eU);
+  scene.materials[0] = darkWall(scene.materials[0], rng);
+  scene.materials[1] = darkFloor(scene.materials[1], rng);
+  for (size_t i = 3; i < scene.materials.size(); ++i) {
+    if (isShellOrLight(scene.materials[i].name)) continue;
+    Material repainted = darkFurniture(scene.materials[i], rng);
+    // The style darkens: a piece already darker than its new paint (black metal) stays.
+    if (repainted.base.mean() < scene.materials[i].base.mean()) scene.materials[i] = repainted;
+  }
+  // Uneven light: each emitter between a quarter and twice its classic radiance, so one lamp
+  // or window often dominates and shadows are deeper than in the evenly lit classic rooms.
+  for (const Light& light : scene.lights) {
+    scene.primitives[light.primitive].emission *=
+        static_cast<float>(std::exp(uniform(rng, std::log(0.25), std::log(2.0))));
+  }
+  // The material names scene.json lists per object follow the repaint.
+  for (SceneObject& object : scene.objects) object.materials.clear();
+  for (const Primitive& primitive : scene.primitives) {
+    if (primitive.object < 0 || primitive.emits()) continue;
+    auto& names = scene.objects[primitive.object].materials;
+    const std::string& name = scene.materials[primitive.material].name;
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+}
+
+}  // namespace rig::synth
