@@ -45,7 +45,7 @@ TEST(RoomStyle, DarkKeepsTheLayoutAndRepaintsWithDarkMaterials) {
   }
   EXPECT_GE(darkerFloors, kRooms / 2);
   EXPECT_GT(nearBlack, furnitureMaterials / 5) << nearBlack << " of " << furnitureMaterials;
-  EXPECT_LT(nearBlack, furnitureMaterials * 3 / 5) << nearBlack << " of " << furnitureMaterials;
+  EXPECT_LT(nearBlack, furnitureMaterials * 7 / 10) << nearBlack << " of " << furnitureMaterials;
 }
 
 TEST(RoomStyle, DarkRoomsRenderDarkerReflectanceAndSayTheirStyle) {

@@ -13,8 +13,9 @@ namespace {
 
 using Eigen::Vector3d;
 
-// Linear albedo ranges, read off interiors like lrg360's bedroom: black lacquer and leather
-// reflect 1-4 %, dark-stained oak 4-15 %, concrete 20-45 %, white ceilings 70-85 %.
+// Linear albedo ranges, read off interiors like lrg360's bedroom: black lacquer, leather and
+// steel frames reflect 0.1-2 % (its ground truth is sRGB 3/255 there, about 0.1 % linear),
+// dark-stained oak 4-15 %, concrete 20-45 %, white ceilings 70-85 %.
 Vector3d grey(double value, std::mt19937& rng, double tint) {
   const Vector3d shift(uniform(rng, -tint, tint), uniform(rng, -tint, tint),
                        uniform(rng, -tint, tint));
@@ -40,8 +41,12 @@ Material darkWall(const Material& original, std::mt19937& rng) {
     return patterned("concrete", Pattern::Marble, base, base * uniform(rng, 0.55, 0.8),
                      uniform(rng, 0.4, 1.5), rng);
   }
-  if (choice < 0.8) {
+  if (choice < 0.72) {
     return patterned("grey paint", Pattern::Paint, grey(uniform(rng, 0.12, 0.6), rng, 0.05),
+                     Vector3d::Zero(), 1, rng);
+  }
+  if (choice < 0.82) {  // a black or charcoal room
+    return patterned("charcoal paint", Pattern::Paint, grey(uniform(rng, 0.01, 0.06), rng, 0.05),
                      Vector3d::Zero(), 1, rng);
   }
   Material kept = original;  // the classic wall, greyed
@@ -73,11 +78,11 @@ bool isShellOrLight(const std::string& name) {
 Material darkFurniture(const Material& original, std::mt19937& rng) {
   if (original.name.rfind("decor", 0) == 0 && uniform(rng) < 0.6) return original;
   const double choice = uniform(rng);
-  if (choice < 0.4) {
-    return patterned("black", Pattern::Paint, grey(uniform(rng, 0.008, 0.04), rng, 0.15),
-                     Vector3d::Zero(), 1, rng);
+  if (choice < 0.5) {
+    const double black = std::exp(uniform(rng, std::log(0.001), std::log(0.03)));
+    return patterned("black", Pattern::Paint, grey(black, rng, 0.15), Vector3d::Zero(), 1, rng);
   }
-  if (choice < 0.6) {
+  if (choice < 0.7) {
     return patterned("dark grey", Pattern::Paint, grey(uniform(rng, 0.04, 0.15), rng, 0.08),
                      Vector3d::Zero(), 1, rng);
   }
