@@ -19,6 +19,7 @@
 #include "pipeline/envlight/near_field_light.h"
 #include "pipeline/insert/sphere_insert.h"
 #include "pipeline/rnnet/model.h"
+#include "pipeline/rnnet/run_scaled.h"
 
 namespace rig::process {
 
@@ -182,11 +183,14 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
                                                  options.manhattan)
                             .normal;
     } else if (options.netBase == ProcessOptions::NetBase::ManhattanNet) {
-      run.baseNormals = normals::snapToManhattan(model->run(srgb, result.depth.depth, run).normal,
-                                                 capture.top, options.manhattan)
-                            .normal;
+      run.baseNormals =
+          normals::snapToManhattan(
+              rnnet::runAtHeight(*model, srgb, result.depth.depth, run, options.netHeight).normal,
+              capture.top, options.manhattan)
+              .normal;
     }
-    rnnet::Prediction prediction = model->run(srgb, result.depth.depth, run);
+    rnnet::Prediction prediction =
+        rnnet::runAtHeight(*model, srgb, result.depth.depth, run, options.netHeight);
     result.normal = prediction.normal;
     rnnetReflectance = prediction.reflectance;
     result.normalSource = model->isInt8() ? "rnnet int8" : "rnnet float";

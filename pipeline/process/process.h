@@ -54,6 +54,9 @@ struct ProcessOptions {
   // Manhattan axes, or a first RN-Net pass snapped (two network runs).
   enum class NetBase { Depth, ManhattanDepth, ManhattanNet };
   NetBase netBase = NetBase::Depth;
+  // RN-Net runs at netHeight x 2 netHeight, the size it was trained at, and its outputs are
+  // brought back to the input size (pipeline/rnnet/run_scaled.h); 0 = at the input size.
+  int netHeight = 0;
   // The refinement's starting reflectance with a model: RN-Net's, or image / shading (as without
   // a model), or their per-pixel geometric mean.
   enum class CoarseReflectance { Net, Shading, Blend };

@@ -80,6 +80,9 @@ int runProcess(int argc, char** argv) {
       .value("net-base", "depth|manhattan-depth|manhattan-net",
              "RN-Net's normal base: from depth, snapped depth normals, a snapped first pass",
              "depth")
+      .value("net-height", "H",
+             "run RN-Net at H x 2H (its training size) and enlarge its outputs; 0 = input size",
+             std::to_string(rig::process::ProcessOptions().netHeight))
       .value("depth", "EXR", "known depth (e.g. ground truth) instead of stereo, for experiments")
       .value("normals", "EXR|PNG",
              "known normals (EXR xyz or the lrg360 PNG code) instead of estimated, for experiments")
@@ -147,6 +150,10 @@ int runProcess(int argc, char** argv) {
   } else {
     throw rig::cli::UsageError("--net-base: '" + netBase +
                                "' is not depth, manhattan-depth or manhattan-net");
+  }
+  settings.netHeight = static_cast<int>(options.integer("net-height"));
+  if (settings.netHeight < 0 || settings.netHeight > 8192) {
+    throw rig::cli::UsageError("--net-height must be 0..8192");
   }
   const long window = options.integer("manhattan-window");
   if (window < 1 || window > 1001 || window % 2 == 0) {
