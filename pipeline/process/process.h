@@ -54,9 +54,11 @@ struct ProcessOptions {
   // Manhattan axes, or a first RN-Net pass snapped (two network runs).
   enum class NetBase { Depth, ManhattanDepth, ManhattanNet };
   NetBase netBase = NetBase::Depth;
-  // RN-Net runs at netHeight x 2 netHeight, the size it was trained at, and its outputs are
-  // brought back to the input size (pipeline/rnnet/run_scaled.h); 0 = at the input size.
-  int netHeight = 0;
+  // RN-Net runs at netHeight x 2 netHeight, the size the shipped nets were trained at, and its
+  // outputs are brought back to the input size (pipeline/rnnet/run_scaled.h); 0 = at the input
+  // size. Measured end to end on 20 held-out rig synth rooms rendered at 512x1024 (v2 int8):
+  // refined sMSE 0.01073 at 512 rows, 0.00703 at 256; normals unchanged (4.51 degrees).
+  int netHeight = 256;
   // The refinement's starting reflectance with a model: RN-Net's, or image / shading (as without
   // a model), or their per-pixel geometric mean.
   enum class CoarseReflectance { Net, Shading, Blend };
