@@ -2,7 +2,8 @@
 // the shipped int8 net) against the scores of the paper's published results there
 // (../shared/data/README.md). Guards what we beat (normals on both scenes, reflectance on the
 // classroom) and keeps the bedroom's reflectance, which does not beat the paper yet, from
-// sliding back past the last shipped figure. Skips without ../shared/data.
+// sliding back past the shipped figure (v3: 0.0242 / 0.0314; bound 3 % above it, room for
+// floating-point differences between compilers and ISAs). Skips without ../shared/data.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -21,7 +22,7 @@ using rig::testing::runRig;
 struct Bounds {
   const char* scene;
   double normalFull, normalMid;  // the paper's, to beat
-  double smseFull, smseMid;      // the paper's (classroom) or our last shipped figure (bedroom)
+  double smseFull, smseMid;      // the paper's (classroom) or ours + 3 % (bedroom)
 };
 
 void PrintTo(const Bounds& bounds, std::ostream* os) { *os << bounds.scene; }
@@ -60,7 +61,7 @@ TEST_P(Lrg360Process, ScoresStayAtOrBelowTheirBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Lrg360Process,
-                         ::testing::Values(Bounds{"bedroom", 12.69, 16.94, 0.0333, 0.0405},
+                         ::testing::Values(Bounds{"bedroom", 12.69, 16.94, 0.0250, 0.0325},
                                            Bounds{"classroom", 14.20, 17.97, 0.0108, 0.0133}),
                          [](const ::testing::TestParamInfo<Bounds>& info) {
                            return std::string(info.param.scene);
