@@ -248,8 +248,10 @@ const std::array<Rgb8, 10> kBright = {{{200, 60, 50},
                                        {100, 190, 200},
                                        {210, 200, 180}}};
 
-Material make(const std::string& name, Pattern pattern, const Eigen::Vector3d& base,
-              const Eigen::Vector3d& accent, double scale, std::mt19937& rng) {
+}  // namespace
+
+Material makeMaterial(const std::string& name, Pattern pattern, const Eigen::Vector3d& base,
+                      const Eigen::Vector3d& accent, double scale, std::mt19937& rng) {
   Material m;
   m.name = name;
   m.pattern = pattern;
@@ -259,8 +261,6 @@ Material make(const std::string& name, Pattern pattern, const Eigen::Vector3d& b
   m.seed = static_cast<uint32_t>(rng());
   return m;
 }
-
-}  // namespace
 
 const char* patternName(Pattern pattern) {
   switch (pattern) {
@@ -359,88 +359,92 @@ Eigen::Vector3d uniform3(std::mt19937& rng, const Eigen::Vector3d& low,
 Material randomWallMaterial(std::mt19937& rng) {
   const Eigen::Vector3d paintColour = linear(pick(rng, kWallPaints));
   const double choice = uniform(rng);
-  if (choice < 0.45) return make("wall paint", Pattern::Paint, paintColour, paintColour, 1, rng);
+  if (choice < 0.45)
+    return makeMaterial("wall paint", Pattern::Paint, paintColour, paintColour, 1, rng);
   const Eigen::Vector3d other = linear(pick(rng, kWallPaints));
   if (choice < 0.65) {
-    return make("wall stripes", Pattern::Stripes, paintColour, other, uniform(rng, 0.12, 0.35),
-                rng);
+    return makeMaterial("wall stripes", Pattern::Stripes, paintColour, other,
+                        uniform(rng, 0.12, 0.35), rng);
   }
   if (choice < 0.85) {
-    return make("wallpaper", Pattern::Wallpaper, paintColour, other, uniform(rng, 0.12, 0.3), rng);
+    return makeMaterial("wallpaper", Pattern::Wallpaper, paintColour, other,
+                        uniform(rng, 0.12, 0.3), rng);
   }
   const auto& tile = kTiles[uniformInt(rng, 0, static_cast<int>(kTiles.size()) - 1)];
-  return make("wall tiles", Pattern::Tiles, linear(tile[0]), linear(tile[1]),
-              uniform(rng, 0.1, 0.3), rng);
+  return makeMaterial("wall tiles", Pattern::Tiles, linear(tile[0]), linear(tile[1]),
+                      uniform(rng, 0.1, 0.3), rng);
 }
 
 Material randomFloorMaterial(std::mt19937& rng) {
   const double choice = uniform(rng);
   if (choice < 0.4) {
     const auto& w = kWoods[uniformInt(rng, 0, static_cast<int>(kWoods.size()) - 1)];
-    return make("floor planks", Pattern::Planks, linear(w[0]), linear(w[1]),
-                uniform(rng, 0.1, 0.22), rng);
+    return makeMaterial("floor planks", Pattern::Planks, linear(w[0]), linear(w[1]),
+                        uniform(rng, 0.1, 0.22), rng);
   }
   if (choice < 0.7) {
     const auto& tile = kTiles[uniformInt(rng, 0, static_cast<int>(kTiles.size()) - 1)];
-    return make("floor tiles", Pattern::Tiles, linear(tile[0]), linear(tile[1]),
-                uniform(rng, 0.25, 0.6), rng);
+    return makeMaterial("floor tiles", Pattern::Tiles, linear(tile[0]), linear(tile[1]),
+                        uniform(rng, 0.25, 0.6), rng);
   }
   if (choice < 0.85) {
     // One draw per statement (argument order is unspecified; see uniform2).
     const Eigen::Vector3d second = linear(pick(rng, kFabrics));
     const Eigen::Vector3d first = linear(pick(rng, kFabrics));
-    return make("carpet", Pattern::Carpet, first, second, 1, rng);
+    return makeMaterial("carpet", Pattern::Carpet, first, second, 1, rng);
   }
   const Eigen::Vector3d a = linear(pick(rng, kWallPaints));
-  return make("marble floor", Pattern::Marble, a, a * 0.5, uniform(rng, 0.3, 0.8), rng);
+  return makeMaterial("marble floor", Pattern::Marble, a, a * 0.5, uniform(rng, 0.3, 0.8), rng);
 }
 
 Material randomCeilingMaterial(std::mt19937& rng) {
   if (uniform(rng) < 0.15) {
     const auto& w = kWoods[uniformInt(rng, 0, static_cast<int>(kWoods.size()) - 1)];
-    return make("ceiling boards", Pattern::Planks, linear(w[0]), linear(w[1]),
-                uniform(rng, 0.1, 0.2), rng);
+    return makeMaterial("ceiling boards", Pattern::Planks, linear(w[0]), linear(w[1]),
+                        uniform(rng, 0.1, 0.2), rng);
   }
   const double grey = uniform(rng, 0.7, 0.85);
-  return make("ceiling paint", Pattern::Paint, Eigen::Vector3d(grey, grey, grey * 0.97),
-              Eigen::Vector3d::Constant(grey), 1, rng);
+  return makeMaterial("ceiling paint", Pattern::Paint, Eigen::Vector3d(grey, grey, grey * 0.97),
+                      Eigen::Vector3d::Constant(grey), 1, rng);
 }
 
 Material randomWoodMaterial(std::mt19937& rng) {
   const auto& w = kWoods[uniformInt(rng, 0, static_cast<int>(kWoods.size()) - 1)];
-  return make("wood", Pattern::Wood, linear(w[0]), linear(w[1]), uniform(rng, 0.008, 0.025), rng);
+  return makeMaterial("wood", Pattern::Wood, linear(w[0]), linear(w[1]), uniform(rng, 0.008, 0.025),
+                      rng);
 }
 
 Material randomFabricMaterial(std::mt19937& rng) {
   const Eigen::Vector3d base = linear(pick(rng, kFabrics));
   if (uniform(rng) < 0.2) {
     const double scale = uniform(rng, 0.05, 0.15);  // drawn before the colour, as on x86-64
-    return make("fabric checks", Pattern::Checkers, base, linear(pick(rng, kFabrics)), scale, rng);
+    return makeMaterial("fabric checks", Pattern::Checkers, base, linear(pick(rng, kFabrics)),
+                        scale, rng);
   }
   const double scale = uniform(rng, 0.008, 0.016);
-  return make("fabric", Pattern::Fabric, base, linear(pick(rng, kFabrics)), scale, rng);
+  return makeMaterial("fabric", Pattern::Fabric, base, linear(pick(rng, kFabrics)), scale, rng);
 }
 
 Material randomPaintedMaterial(std::mt19937& rng) {
   const double choice = uniform(rng);
   const Eigen::Vector3d base = linear(pick(rng, choice < 0.5 ? kWallPaints : kWallPaints));
   if (choice < 0.25) {
-    return make("marble", Pattern::Marble, base, base * 0.4, uniform(rng, 0.1, 0.3), rng);
+    return makeMaterial("marble", Pattern::Marble, base, base * 0.4, uniform(rng, 0.1, 0.3), rng);
   }
-  return make("painted", Pattern::Paint, base, base, 1, rng);
+  return makeMaterial("painted", Pattern::Paint, base, base, 1, rng);
 }
 
 Material randomDecorMaterial(std::mt19937& rng) {
   const Eigen::Vector3d a = linear(pick(rng, kBright)), b = linear(pick(rng, kBright));
   switch (uniformInt(rng, 0, 3)) {
     case 0:
-      return make("decor stripes", Pattern::Stripes, a, b, uniform(rng, 0.03, 0.1), rng);
+      return makeMaterial("decor stripes", Pattern::Stripes, a, b, uniform(rng, 0.03, 0.1), rng);
     case 1:
-      return make("decor checkers", Pattern::Checkers, a, b, uniform(rng, 0.03, 0.08), rng);
+      return makeMaterial("decor checkers", Pattern::Checkers, a, b, uniform(rng, 0.03, 0.08), rng);
     case 2:
-      return make("decor marble", Pattern::Marble, a, b, uniform(rng, 0.05, 0.2), rng);
+      return makeMaterial("decor marble", Pattern::Marble, a, b, uniform(rng, 0.05, 0.2), rng);
     default:
-      return make("decor paint", Pattern::Paint, a, a, 1, rng);
+      return makeMaterial("decor paint", Pattern::Paint, a, a, 1, rng);
   }
 }
 

@@ -43,6 +43,10 @@ struct Material {
 Eigen::Vector3d albedo(const Material& material, const Eigen::Vector3d& local,
                        const Eigen::Vector2d& face, double footprint);
 
+// A material with its pattern seed drawn from rng; colours are capped at 0.9 albedo.
+Material makeMaterial(const std::string& name, Pattern pattern, const Eigen::Vector3d& base,
+                      const Eigen::Vector3d& accent, double scale, std::mt19937& rng);
+
 // Material factories drawing colours from realistic palettes.
 Material randomWallMaterial(std::mt19937& rng);
 Material randomFloorMaterial(std::mt19937& rng);

@@ -22,32 +22,20 @@ Vector3d grey(double value, std::mt19937& rng, double tint) {
   return (value * (Vector3d::Ones() + shift)).cwiseMax(0.0).cwiseMin(0.9);
 }
 
-Material patterned(const std::string& name, Pattern pattern, const Vector3d& base,
-                   const Vector3d& accent, double scale, std::mt19937& rng) {
-  Material m;
-  m.name = name;
-  m.pattern = pattern;
-  m.base = base.cwiseMin(0.9);
-  m.accent = accent.cwiseMin(0.9);
-  m.scale = scale;
-  m.seed = static_cast<uint32_t>(rng());
-  return m;
-}
-
 Material darkWall(const Material& original, std::mt19937& rng) {
   const double choice = uniform(rng);
   if (choice < 0.5) {
     const Vector3d base = grey(uniform(rng, 0.18, 0.45), rng, 0.04);
-    return patterned("concrete", Pattern::Marble, base, base * uniform(rng, 0.55, 0.8),
-                     uniform(rng, 0.4, 1.5), rng);
+    return makeMaterial("concrete", Pattern::Marble, base, base * uniform(rng, 0.55, 0.8),
+                        uniform(rng, 0.4, 1.5), rng);
   }
   if (choice < 0.72) {
-    return patterned("grey paint", Pattern::Paint, grey(uniform(rng, 0.12, 0.6), rng, 0.05),
-                     Vector3d::Zero(), 1, rng);
+    return makeMaterial("grey paint", Pattern::Paint, grey(uniform(rng, 0.12, 0.6), rng, 0.05),
+                        Vector3d::Zero(), 1, rng);
   }
   if (choice < 0.82) {  // a black or charcoal room
-    return patterned("charcoal paint", Pattern::Paint, grey(uniform(rng, 0.01, 0.06), rng, 0.05),
-                     Vector3d::Zero(), 1, rng);
+    return makeMaterial("charcoal paint", Pattern::Paint, grey(uniform(rng, 0.01, 0.06), rng, 0.05),
+                        Vector3d::Zero(), 1, rng);
   }
   Material kept = original;  // the classic wall, greyed
   kept.base = kept.base * 0.5 + Vector3d::Constant(kept.base.mean() * 0.5);
@@ -59,13 +47,13 @@ Material darkFloor(const Material& original, std::mt19937& rng) {
   const double choice = uniform(rng);
   if (choice < 0.65) {
     const Vector3d brown = Vector3d(0.11, 0.065, 0.035) * uniform(rng, 0.4, 2.2);
-    return patterned("dark planks", Pattern::Planks, brown, brown * uniform(rng, 0.4, 0.7),
-                     uniform(rng, 0.08, 0.2), rng);
+    return makeMaterial("dark planks", Pattern::Planks, brown, brown * uniform(rng, 0.4, 0.7),
+                        uniform(rng, 0.08, 0.2), rng);
   }
   if (choice < 0.85) {
     const Vector3d base = grey(uniform(rng, 0.03, 0.2), rng, 0.05);
-    return patterned("dark tiles", Pattern::Tiles, base, base * uniform(rng, 0.5, 1.5),
-                     uniform(rng, 0.3, 0.8), rng);
+    return makeMaterial("dark tiles", Pattern::Tiles, base, base * uniform(rng, 0.5, 1.5),
+                        uniform(rng, 0.3, 0.8), rng);
   }
   return original;
 }
@@ -80,11 +68,11 @@ Material darkFurniture(const Material& original, std::mt19937& rng) {
   const double choice = uniform(rng);
   if (choice < 0.5) {
     const double black = std::exp(uniform(rng, std::log(0.001), std::log(0.03)));
-    return patterned("black", Pattern::Paint, grey(black, rng, 0.15), Vector3d::Zero(), 1, rng);
+    return makeMaterial("black", Pattern::Paint, grey(black, rng, 0.15), Vector3d::Zero(), 1, rng);
   }
   if (choice < 0.7) {
-    return patterned("dark grey", Pattern::Paint, grey(uniform(rng, 0.04, 0.15), rng, 0.08),
-                     Vector3d::Zero(), 1, rng);
+    return makeMaterial("dark grey", Pattern::Paint, grey(uniform(rng, 0.04, 0.15), rng, 0.08),
+                        Vector3d::Zero(), 1, rng);
   }
   Material kept = original;
   const double darker = uniform(rng, 0.3, 1.0);
