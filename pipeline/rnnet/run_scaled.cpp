@@ -15,27 +15,32 @@ cv::Mat reduceDepth(const cv::Mat& depth, const cv::Size& size) {
   valid.convertTo(validF, CV_32F, 1.0 / 255.0);
   cv::resize(depth.mul(validF), sum, size, 0, 0, cv::INTER_AREA);
   cv::resize(validF, weight, size, 0, 0, cv::INTER_AREA);
-  cv::Mat reduced(size, CV_32FC1);
-  for (int v = 0; v < size.height; ++v) {
-    const float* s = sum.ptr<float>(v);
-    const float* w = weight.ptr<float>(v);
-    float* out = reduced.ptr<float>(v);
-    for (int u = 0; u < size.width; ++u) out[u] = w[u] >= 0.5f ? s[u] / w[u] : 0.f;
-  }
+  cv::Mat reduced;
+  cv::divide(sum, weight, reduced);
+  reduced.setTo(0.f, weight < 0.5f);  // also clears the 0 / 0 of empty footprints
   return reduced;
 }
 
-cv::Mat enlargeNormals(const cv::Mat& normal, const cv::Size& size) {
-  cv::Mat enlarged;
-  cv::resize(normal, enlarged, size, 0, 0, cv::INTER_LINEAR);
-  for (int v = 0; v < enlarged.rows; ++v) {
-    auto* row = enlarged.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < enlarged.cols; ++u) {
+namespace {
+
+// Interpolated unit vectors are shorter than 1; zero vectors ("no normal") stay zero.
+cv::Mat resizeNormals(const cv::Mat& normal, const cv::Size& size, int interpolation) {
+  cv::Mat resized;
+  cv::resize(normal, resized, size, 0, 0, interpolation);
+  for (int v = 0; v < resized.rows; ++v) {
+    auto* row = resized.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < resized.cols; ++u) {
       const float length = static_cast<float>(cv::norm(row[u]));
       if (length > 1e-6f) row[u] /= length;
     }
   }
-  return enlarged;
+  return resized;
+}
+
+}  // namespace
+
+cv::Mat enlargeNormals(const cv::Mat& normal, const cv::Size& size) {
+  return resizeNormals(normal, size, cv::INTER_LINEAR);
 }
 
 Prediction runAtHeight(const Model& model, const cv::Mat& rgb, const cv::Mat& depth,
@@ -47,9 +52,7 @@ Prediction runAtHeight(const Model& model, const cv::Mat& rgb, const cv::Mat& de
   cv::resize(rgb, smallRgb, reduced, 0, 0, cv::INTER_AREA);
   RunOptions smallOptions = options;
   if (!options.baseNormals.empty()) {
-    cv::Mat base;
-    cv::resize(options.baseNormals, base, reduced, 0, 0, cv::INTER_AREA);
-    smallOptions.baseNormals = enlargeNormals(base, reduced);  // renormalises the averages
+    smallOptions.baseNormals = resizeNormals(options.baseNormals, reduced, cv::INTER_AREA);
   }
   const Prediction small = model.run(smallRgb, reduceDepth(depth, reduced), smallOptions);
   Prediction result;

@@ -29,7 +29,7 @@ void PrintTo(const Bounds& bounds, std::ostream* os) { *os << bounds.scene; }
 
 class Lrg360Process : public ::testing::TestWithParam<Bounds> {};
 
-TEST_P(Lrg360Process, ScoresStayAtOrBelowTheirBounds) {
+TEST_P(Lrg360Process, ScoresStayBelowTheirBounds) {
   const Bounds b = GetParam();
   const fs::path scene = fs::path(RIG_SHARED_DATA_DIR) / "lrg360" / "synthetic" / b.scene;
   if (!fs::exists(scene / "up.png")) GTEST_SKIP() << "no lrg360 data under " << scene;

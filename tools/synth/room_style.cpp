@@ -58,10 +58,6 @@ Material darkFloor(const Material& original, std::mt19937& rng) {
   return original;
 }
 
-bool isShellOrLight(const std::string& name) {
-  return name == "light housing" || name == "ceiling paint" || name == "ceiling boards";
-}
-
 // Furniture and fittings: many black or dark grey, the rest kept but often darker.
 Material darkFurniture(const Material& original, std::mt19937& rng) {
   if (original.name.rfind("decor", 0) == 0 && uniform(rng) < 0.6) return original;
@@ -98,8 +94,8 @@ void applyDarkInteriorStyle(Scene& scene, uint32_t seed) {
   std::mt19937 rng(seed ^ 0xda4c0b1eU);
   scene.materials[0] = darkWall(scene.materials[0], rng);
   scene.materials[1] = darkFloor(scene.materials[1], rng);
-  for (size_t i = 3; i < scene.materials.size(); ++i) {
-    if (isShellOrLight(scene.materials[i].name)) continue;
+  for (size_t i = 3; i < scene.materials.size(); ++i) {        // 2, the ceiling, stays light
+    if (scene.materials[i].name == "light housing") continue;  // the ceiling lights' casing
     Material repainted = darkFurniture(scene.materials[i], rng);
     // The style darkens: a piece already darker than its new paint (black metal) stays.
     if (repainted.base.mean() < scene.materials[i].base.mean()) scene.materials[i] = repainted;
