@@ -2,8 +2,11 @@
 #include "pipeline/rnnet/run_scaled.h"
 
 #include <cmath>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
+
+#include "pipeline/core/error.h"
 
 namespace rig::rnnet {
 
@@ -46,6 +49,10 @@ cv::Mat enlargeNormals(const cv::Mat& normal, const cv::Size& size) {
 Prediction runAtHeight(const Model& model, const cv::Mat& rgb, const cv::Mat& depth,
                        const RunOptions& options, int height) {
   if (height <= 0 || height >= rgb.rows) return model.run(rgb, depth, options);
+  if (height % model.inputDivisor() != 0) {
+    throw Error("rnnet: cannot run at height " + std::to_string(height) +
+                ": it must be a multiple of " + std::to_string(model.inputDivisor()));
+  }
   const cv::Size full = rgb.size();
   const cv::Size reduced(2 * height, height);
   cv::Mat smallRgb;

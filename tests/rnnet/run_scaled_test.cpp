@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "pipeline/core/error.h"
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/run_scaled.h"
 #include "tests/rnnet/test_support.h"
@@ -83,6 +84,20 @@ TEST_F(RunAtHeight, HeightZeroOrNotBelowTheInputRunsAtTheInputSize) {
     const Prediction same = runAtHeight(*model_, rgb, depth, {}, height);
     EXPECT_EQ(cv::norm(same.reflectance, direct.reflectance, cv::NORM_INF), 0.0) << height;
     EXPECT_EQ(cv::norm(same.normal, direct.normal, cv::NORM_INF), 0.0) << height;
+  }
+}
+
+TEST_F(RunAtHeight, AHeightTheNetCannotTakeIsOneClearError) {
+  cv::Mat rgb, depth;
+  input(256, 512, rgb, depth);
+  try {
+    runAtHeight(*model_, rgb, depth, {}, 100);
+    FAIL() << "height 100 was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("height 100"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("multiple of " + std::to_string(model_->inputDivisor())),
+              std::string::npos)
+        << e.what();
   }
 }
 

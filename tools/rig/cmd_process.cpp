@@ -81,7 +81,8 @@ int runProcess(int argc, char** argv) {
              "RN-Net's normal base: from depth, snapped depth normals, a snapped first pass",
              "depth")
       .value("net-height", "H",
-             "run RN-Net at H x 2H (its training size) and enlarge its outputs; 0 = input size",
+             "run RN-Net at H x 2H (its training size; a multiple of 128) and enlarge its outputs; "
+             "0 = input size",
              std::to_string(rig::process::ProcessOptions().netHeight))
       .value("depth", "EXR", "known depth (e.g. ground truth) instead of stereo, for experiments")
       .value("normals", "EXR|PNG",
