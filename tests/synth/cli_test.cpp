@@ -94,4 +94,18 @@ TEST_F(SynthCli, WritesTheLayoutAndHelpListsOptions) {
   EXPECT_EQ(help.exitCode, 0);
 }
 
+TEST_F(SynthCli, TheSpecularFinishIsSaidInSceneJson) {
+  for (const bool specular : {false, true}) {
+    const CommandResult run =
+        runRig("synth --out " + out_.string() + " --size 16x32 --supersample 1 --style dark" +
+               (specular ? " --specular" : ""));
+    ASSERT_EQ(run.exitCode, 0) << run.stderrText;
+    std::ifstream in(out_ / "scene.json");
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    EXPECT_NE(text.find(specular ? "\"specular\": true" : "\"specular\": false"),
+              std::string::npos);
+    fs::remove_all(out_);
+  }
+}
+
 }  // namespace

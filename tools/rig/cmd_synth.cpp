@@ -92,6 +92,9 @@ int runSynth(int argc, char** argv) {
              "classic bright rooms, or the same layout as a dark modern interior (grey "
              "concrete, dark wood, black furniture, uneven light)",
              "classic")
+      .flag("specular",
+            "add clear-coat reflections (a sheen on everything, glossy floors and furniture); "
+            "top.exr then exceeds reflectance x shading")
       .value("size", "HxW", "equirect size of every image, W = 2H", "512x1024")
       .value("baseline", "M", "bottom camera at (0, M, 0) metres below the top one", "0.2")
       .value("exposure", "E",
@@ -124,6 +127,7 @@ int runSynth(int argc, char** argv) {
   } catch (const std::exception& e) {
     throw UsageError(std::string("--style: ") + e.what());
   }
+  synth.specular = options.flagSet("specular");
   const cv::Size size = options.equirectSize("size");
   if (size.height < 8) throw UsageError("--size: height must be at least 8");
   synth.width = size.width;

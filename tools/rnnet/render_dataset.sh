@@ -1,7 +1,8 @@
 #!/bin/bash
 # Renders RN-Net training/validation rooms with `rig synth` (one folder per seed, skips finished ones).
-# usage: render_dataset.sh RIG OUTDIR FIRST_SEED LAST_SEED [SIZE] [SUPERSAMPLE] [stereo|mono] [STYLE]
-# STYLE is rig synth --style: classic (default) or dark (dark modern interiors).
+# usage: render_dataset.sh RIG OUTDIR FIRST_SEED LAST_SEED [SIZE] [SUPERSAMPLE] [stereo|mono] [STYLE] [matte|specular]
+# STYLE is rig synth --style: classic (default) or dark (dark modern interiors); "specular"
+# renders with rig synth --specular (clear-coat reflections; default matte).
 # With "stereo", bottom.png is kept and our own stereo depth of the pair (`rig depth`, what
 # `rig process` feeds RN-Net) is written as depth_stereo.exr: training can take it as input
 # (train.py --stereo) and tools/rnnet/evaluate_process.sh scores rig process end to end.
@@ -9,14 +10,20 @@
 # so 400 rooms stay well under 1 GB; data never goes into the repository.
 set -euo pipefail
 rig=${1:?rig binary}; out=${2:?output dir}; first=${3:?first seed}; last=${4:?last seed}
-size=${5:-256x512}; supersample=${6:-2}; stereo=${7:-}; style=${8:-classic}
+size=${5:-256x512}; supersample=${6:-2}; stereo=${7:-}; style=${8:-classic}; finish=${9:-matte}
+finish_flag=()
+case "$finish" in
+  matte) ;;
+  specular) finish_flag=(--specular) ;;
+  *) echo "render_dataset.sh: finish '$finish' is not matte or specular" >&2; exit 2 ;;
+esac
 mkdir -p "$out"
 for ((seed = first; seed <= last; seed++)); do
   dir="$out/$(printf 'seed%05d' "$seed")"
   [[ -f "$dir/reflectance.exr" ]] && continue
   rm -rf "$dir" "$dir.partial"
   "$rig" synth --seed "$seed" --size "$size" --supersample "$supersample" --style "$style" \
-    --threads 2 --out "$dir"
+    "${finish_flag[@]}" --threads 2 --out "$dir"
   rm -f "$dir"/bottom.exr "$dir"/shading.exr "$dir"/top.exr
   if [[ "$stereo" == stereo ]]; then
     baseline=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["baseline"])' "$dir/scene.json")

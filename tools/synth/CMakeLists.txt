@@ -10,6 +10,7 @@ add_library(rig_synth
   room_generator.cpp
   room_style.cpp
   scene.cpp
+  specular_finish.cpp
   synth.cpp
 )
 target_link_libraries(rig_synth PUBLIC rig_core Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

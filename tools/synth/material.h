@@ -34,6 +34,12 @@ struct Material {
   uint32_t seed = 0;
   // Board only: inner-corner grid and square size; board coordinates are the local point.
   int boardColumns = 0, boardRows = 0;
+  // Clear-coat reflection on top of the diffuse albedo (`rig synth --specular`): Fresnel
+  // reflectance at normal incidence (0 = a purely diffuse material, the default), the share of
+  // it that is a blurred mirror image (the rest a rough sheen), and that blur in radians.
+  double specular = 0.0;
+  double gloss = 0.0;
+  double glossBlur = 0.1;
 };
 
 // Linear albedo in [0, 1]. `local` is the point in the primitive's local frame (solid patterns

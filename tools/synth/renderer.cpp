@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "pipeline/core/parallel_for.h"
+#include "tools/synth/specular_finish.h"
 
 namespace rig::synth {
 
@@ -15,11 +16,55 @@ constexpr double kPi = 3.14159265358979323846;
 struct Sample {
   Eigen::Vector3f reflectance = Eigen::Vector3f::Zero();
   Eigen::Vector3f shading = Eigen::Vector3f::Zero();
+  Eigen::Vector3f specular = Eigen::Vector3f::Zero();  // radiance = reflectance . shading + this
+
+  Eigen::Vector3f radiance() const { return reflectance.cwiseProduct(shading) + specular; }
 };
+
+// Diffuse radiance arriving along a ray (one bounce: what the light maps give there).
+Eigen::Vector3f incomingRadiance(const Scene& scene, const LightMap& lights, const Ray& ray,
+                                 double blur) {
+  const auto hit = scene.bvh.closestHit(ray, 1e-6, 1e30);
+  if (!hit) return Eigen::Vector3f::Zero();
+  const Primitive& p = scene.primitives[hit->primitive];
+  if (p.emits()) return p.emission;
+  // A blurred reflection shows no detail finer than the blur's footprint there.
+  const double footprint = hit->distance * std::max(blur, 0.01);
+  return surfaceAlbedo(scene, *hit, footprint).cast<float>().cwiseProduct(lights.shading(*hit));
+}
+
+// The clear-coat reflection of a material with Material::specular > 0. `jitter` in
+// [-0.5, 0.5]^2 (blurOffset) places the sample's mirror direction in the blur disk, so the
+// supersamples of a pixel average a blurred reflection.
+Eigen::Vector3f specularReflection(const Scene& scene, const LightMap& lights, const Ray& ray,
+                                   const Hit& hit, const Material& material,
+                                   const Eigen::Vector3f& shading, const Eigen::Vector2d& jitter) {
+  Eigen::Vector3d normal = hit.normal;
+  if (normal.dot(ray.direction) > 0.0) normal = -normal;
+  const double cosine = -normal.dot(ray.direction);
+  const double fresnel = schlickFresnel(material.specular, cosine);
+  // The rough sheen sees about the cosine-weighted incident light, the shading itself; its
+  // grazing Fresnel rise is mostly lost to the roughness (masking), so only a quarter is kept.
+  const double sheen = material.specular + 0.25 * (fresnel - material.specular);
+  Eigen::Vector3f reflection = static_cast<float>((1.0 - material.gloss) * sheen) * shading;
+  if (material.gloss <= 0.0) return reflection;
+  const Eigen::Vector3d mirror = ray.direction + 2.0 * cosine * normal;
+  const Eigen::Matrix3d frame = frameFromNormal(
+      mirror, std::fabs(mirror.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
+  Eigen::Vector3d direction =
+      (mirror + 2.0 * material.glossBlur * (jitter.x() * frame.col(0) + jitter.y() * frame.col(1)))
+          .normalized();
+  if (direction.dot(normal) <= 0.0) direction = mirror;  // never into the surface
+  const Ray reflected{hit.point + 1e-4 * normal, direction};
+  reflection += static_cast<float>(material.gloss * fresnel) *
+                incomingRadiance(scene, lights, reflected, material.glossBlur);
+  return reflection;
+}
 
 // `sampleAngle` is the angular spacing of the samples (radians), which with the distance and
 // the obliquity of the surface gives the footprint the texture is band-limited to.
-Sample shade(const Scene& scene, const LightMap& lights, const Ray& ray, double sampleAngle) {
+Sample shade(const Scene& scene, const LightMap& lights, const Ray& ray, double sampleAngle,
+             const Eigen::Vector2d& jitter) {
   Sample sample;
   const auto hit = scene.bvh.closestHit(ray, 1e-6, 1e30);
   if (!hit) return sample;
@@ -34,8 +79,31 @@ Sample shade(const Scene& scene, const LightMap& lights, const Ray& ray, double 
     const double footprint = hit->distance * sampleAngle / obliquity;
     sample.reflectance = surfaceAlbedo(scene, *hit, footprint).cast<float>();
     sample.shading = lights.shading(*hit);
+    const Material& material = scene.materials[p.material];
+    if (material.specular > 0.0) {
+      sample.specular =
+          specularReflection(scene, lights, ray, *hit, material, sample.shading, jitter);
+    }
   }
   return sample;
+}
+
+// Where in the blur disk sample (i, j) of pixel (x, y) looks: its stratum of the pixel's n x n
+// grid, plus a hashed offset inside it, so a small lamp reflected in a glossy surface becomes
+// a noisy blur rather than n x n sharp copies. In [-0.5, 0.5]^2.
+Eigen::Vector2d blurOffset(int x, int y, int i, int j, int n) {
+  uint32_t h = static_cast<uint32_t>(x) * 73856093u ^ static_cast<uint32_t>(y) * 19349663u ^
+               static_cast<uint32_t>(i * 31 + j) * 83492791u;
+  auto next = [&h]() {
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return (h & 0xffffffu) / 16777216.0;
+  };
+  const double a = next(), b = next();
+  return {(i + a) / n - 0.5, (j + b) / n - 0.5};
 }
 
 cv::Vec3f toVec(const Eigen::Vector3f& v) {
@@ -66,8 +134,8 @@ EquirectLayers renderEquirect(const Scene& scene, const LightMap& lights, const 
         for (int i = 0; i < n; ++i) {
           const double du = (i + 0.5) / n - 0.5, dv = (j + 0.5) / n - 0.5;
           const Ray ray{view.origin, view.rotation * grid.direction(u + du, v + dv)};
-          const Sample s = shade(scene, lights, ray, sampleAngle);
-          radiance += s.reflectance.cwiseProduct(s.shading);
+          const Sample s = shade(scene, lights, ray, sampleAngle, blurOffset(u, v, i, j, n));
+          radiance += s.radiance();
           reflectance += s.reflectance;
           shading += s.shading;
         }
@@ -106,12 +174,12 @@ cv::Mat renderFisheye(const Scene& scene, const LightMap& lights, const CameraVi
       Eigen::Vector3f radiance = Eigen::Vector3f::Zero();
       for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) {
-          const Eigen::Vector2d pixel(x + (i + 0.5) / n - 0.5, y + (j + 0.5) / n - 0.5);
-          const auto direction = lens.unproject(pixel);
+          const Eigen::Vector2d offset((i + 0.5) / n - 0.5, (j + 0.5) / n - 0.5);
+          const auto direction = lens.unproject(Eigen::Vector2d(x, y) + offset);
           if (!direction) continue;
-          const Sample s =
-              shade(scene, lights, {view.origin, view.rotation * *direction}, sampleAngle);
-          radiance += s.reflectance.cwiseProduct(s.shading);
+          const Sample s = shade(scene, lights, {view.origin, view.rotation * *direction},
+                                 sampleAngle, blurOffset(x, y, i, j, n));
+          radiance += s.radiance();
         }
       }
       frame.at<cv::Vec3f>(y, x) = toVec(radiance * weight);

@@ -17,6 +17,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/core/normal_codec.h"
+#include "tools/synth/specular_finish.h"
 
 namespace rig::synth {
 
@@ -145,6 +146,7 @@ SynthResult synthesize(const SynthOptions& options) {
   SynthResult result;
   result.scene = generateRoom(options.seed, options.baseline);
   if (options.style == RoomStyle::Dark) applyDarkInteriorStyle(*result.scene, options.seed);
+  if (options.specular) applySpecularFinish(*result.scene, options.seed);
   Scene& scene = *result.scene;
   if (options.board) {
     addBoard(scene, *options.board);
@@ -225,6 +227,7 @@ json sceneJson(const SynthResult& result, const SynthOptions& options) {
   j["generator"] = "rig synth";
   j["seed"] = options.seed;
   j["style"] = roomStyleName(options.style);
+  j["specular"] = options.specular;
   j["size"] = {{"width", options.width}, {"height", options.height}};
   j["baseline"] = options.baseline;
   j["exposure"] = result.exposure;

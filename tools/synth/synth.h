@@ -38,6 +38,7 @@ struct FisheyeSpec {
 struct SynthOptions {
   uint32_t seed = 1;
   RoomStyle style = RoomStyle::Classic;
+  bool specular = false;  // clear-coat reflections on the materials (applySpecularFinish)
   int width = 1024, height = 512;
   double baseline = 0.2;
   std::optional<double> exposure;  // multiplier before sRGB encoding; default: automatic
