@@ -28,7 +28,7 @@ TEST(SpecularFinish, FresnelRisesFromF0AtNormalIncidenceToOneAtGrazing) {
   EXPECT_GT(schlickFresnel(0.04, 0.2), schlickFresnel(0.04, 0.6));
 }
 
-TEST(SpecularFinish, EveryMaterialButTheBoardGetsAFinishAndFloorsMayBeGlossy) {
+TEST(SpecularFinish, EveryMaterialGetsAFinishAndFloorsMayBeGlossy) {
   int glossyFurniture = 0, furniture = 0, glossyFloors = 0;
   for (uint32_t seed = 1; seed <= 10; ++seed) {
     auto scene = generateRoom(seed, 0.2);

@@ -41,7 +41,6 @@ void applySpecularFinish(Scene& scene, uint32_t seed) {
   std::mt19937 rng(seed ^ 0x5bec0a7eU);
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     Material& m = scene.materials[i];
-    if (m.pattern == Pattern::Board) continue;  // keeps the calibration corners crisp
     if (i < 3) {
       finishShell(m, static_cast<int>(i), rng);
     } else {

@@ -14,7 +14,8 @@
 
 namespace rig::synth {
 
-// Sets Material::specular / gloss / glossBlur on every material but the calibration board:
+// Sets Material::specular / gloss / glossBlur on every material of the room (synthesize adds a
+// checkerboard only afterwards, so the board stays matte and its corners crisp):
 // F0 0.01-0.05 (fabrics and carpets the lowest, matte walls and ceiling low, no mirror part),
 // wood, tile and stone floors a glossy part of 0.2-0.7, furniture half of the time 0.3-0.9
 // (lacquer, leather, metal frames), else up to 0.3. Draws from its own generator seeded by
