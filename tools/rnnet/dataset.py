@@ -61,24 +61,51 @@ def complete_rooms(root):
 
 
 class RoomPool:
-    """Rooms in memory (float16), topped up from disk while the renderer is still writing."""
+    """Rooms in memory (float16), topped up from disk while the renderer is still writing.
 
-    def __init__(self, roots):
+    weights: one per root, the share of samples drawn from that root's rooms (renormalised over
+    the roots that have rooms yet); None draws every room equally often, whatever its folder.
+    Weights keep a style's share fixed as another folder grows (e.g. classic rooms against
+    hundreds of new dark ones)."""
+
+    def __init__(self, roots, weights=None):
         self.roots = [roots] if isinstance(roots, str) else list(roots)
+        if weights is not None:
+            if len(weights) != len(self.roots):
+                raise ValueError("%d weights for %d data folders" % (len(weights), len(self.roots)))
+            if any(w < 0 for w in weights) or sum(weights) <= 0:
+                raise ValueError("weights must be >= 0 with a positive sum: %s" % (weights,))
+        self.weights = None if weights is None else [float(w) for w in weights]
         self.folders = []
         self.rooms = []
+        self.root_of = []  # index into roots, per room
 
     def refresh(self):
-        for folder in (f for root in self.roots for f in complete_rooms(root)):
-            if folder in self.folders:
-                continue
-            try:
-                room = load_room(folder)
-            except RuntimeError:
-                continue  # still being written; next refresh
-            self.folders.append(folder)
-            self.rooms.append(tuple(None if t is None else t.half() for t in room))
+        for root_index, root in enumerate(self.roots):
+            for folder in complete_rooms(root):
+                if folder in self.folders:
+                    continue
+                try:
+                    room = load_room(folder)
+                except RuntimeError:
+                    continue  # still being written; next refresh
+                self.folders.append(folder)
+                self.rooms.append(tuple(None if t is None else t.half() for t in room))
+                self.root_of.append(root_index)
         return len(self.rooms)
+
+    def pick(self, generator):
+        """Index of a room: uniform over rooms, or over the weighted roots' rooms."""
+        if self.weights is None:
+            return int(torch.randint(len(self.rooms), (1,), generator=generator))
+        members = [[] for _ in self.roots]
+        for i, r in enumerate(self.root_of):
+            members[r].append(i)
+        weights = torch.tensor([w if members[r] else 0.0 for r, w in enumerate(self.weights)])
+        if float(weights.sum()) <= 0:
+            raise ValueError("no rooms yet in any folder with a positive weight")
+        root = int(torch.multinomial(weights, 1, generator=generator))
+        return members[root][int(torch.randint(len(members[root]), (1,), generator=generator))]
 
 
 def srgb_to_linear(c):
@@ -170,7 +197,7 @@ def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recol
     (those get no extra depth noise: the stereo errors are the real thing)."""
     rgbs, depths, normals, refls, stereo_flags = [], [], [], [], []
     for _ in range(batch):
-        i = int(torch.randint(len(pool.rooms), (1,), generator=generator))
+        i = pool.pick(generator)
         rgb, depth, normal, refl, stereo = (None if t is None else t.float() for t in pool.rooms[i])
         use_stereo = stereo is not None and float(torch.rand(1, generator=generator)) < stereo_probability
         if use_stereo:

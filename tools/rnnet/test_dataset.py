@@ -27,9 +27,48 @@ def fake_room(h=16, w=32, seed=0, stereo=True):
     return (rgb, depth, normal, dataset.linear_to_srgb(refl_lin), stereo_depth)
 
 
-class Pool:
-    def __init__(self, rooms):
+class Pool(dataset.RoomPool):
+    """A RoomPool filled in memory instead of from disk."""
+
+    def __init__(self, rooms, roots=("a",), root_of=None, weights=None):
+        super().__init__(list(roots), weights)
         self.rooms = [tuple(None if t is None else t.half() for t in r) for r in rooms]
+        self.root_of = list(root_of) if root_of is not None else [0] * len(rooms)
+
+
+class WeightedSamplingTest(unittest.TestCase):
+    def counts(self, pool, n=4000):
+        g = torch.Generator().manual_seed(5)
+        per_root = [0] * len(pool.roots)
+        for _ in range(n):
+            per_root[pool.root_of[pool.pick(g)]] += 1
+        return [c / n for c in per_root]
+
+    def test_uniform_without_weights_follows_room_counts(self):
+        pool = Pool([fake_room(seed=i) for i in range(10)], roots=("a", "b"), root_of=[0] * 8 + [1] * 2)
+        share = self.counts(pool)
+        self.assertAlmostEqual(share[0], 0.8, delta=0.03)
+
+    def test_weights_set_the_share_of_each_folder_whatever_its_size(self):
+        pool = Pool([fake_room(seed=i) for i in range(10)], roots=("a", "b"), root_of=[0] * 8 + [1] * 2,
+                    weights=[1.0, 3.0])
+        share = self.counts(pool)
+        self.assertAlmostEqual(share[1], 0.75, delta=0.03)
+
+    def test_a_folder_without_rooms_yet_gives_its_share_to_the_others(self):
+        pool = Pool([fake_room(seed=i) for i in range(4)], roots=("a", "b", "c"), root_of=[0, 0, 2, 2],
+                    weights=[1.0, 5.0, 1.0])
+        share = self.counts(pool)
+        self.assertEqual(share[1], 0.0)
+        self.assertAlmostEqual(share[0], 0.5, delta=0.04)
+
+    def test_bad_weights_are_refused(self):
+        with self.assertRaises(ValueError):
+            dataset.RoomPool(["a", "b"], [1.0])
+        with self.assertRaises(ValueError):
+            dataset.RoomPool(["a"], [-1.0])
+        with self.assertRaises(ValueError):
+            dataset.RoomPool(["a", "b"], [0.0, 0.0])
 
 
 class RecolourTest(unittest.TestCase):

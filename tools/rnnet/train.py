@@ -80,6 +80,8 @@ def main():
     p.add_argument("--data", required=True, nargs="+",
                    help="folder(s) of rendered rooms (render_dataset.sh); rooms with depth_stereo.exr "
                         "can train on our stereo depth (--stereo)")
+    p.add_argument("--weights", type=float, nargs="+",
+                   help="share of samples per --data folder (default: every room equally often)")
     p.add_argument("--out", required=True)
     p.add_argument("--minutes", type=float, default=70.0, help="wall-time budget")
     p.add_argument("--small-fraction", type=float, default=0.5)
@@ -110,7 +112,10 @@ def main():
         model.load_state_dict(torch.load(args.resume, map_location="cpu")["state_dict"])
     model.train()
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
-    pool = dataset.RoomPool(args.data)
+    try:
+        pool = dataset.RoomPool(args.data, args.weights)
+    except ValueError as e:
+        p.error(str(e))
     while pool.refresh() < args.min_rooms:
         time.sleep(10)
 
