@@ -19,6 +19,7 @@
 #include "pipeline/envlight/near_field_light.h"
 #include "pipeline/insert/sphere_insert.h"
 #include "pipeline/rnnet/model.h"
+#include "pipeline/rnnet/run_mirrored.h"
 #include "pipeline/rnnet/run_scaled.h"
 
 namespace rig::process {
@@ -178,19 +179,21 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     capture.top.convertTo(srgb, CV_32FC3, 1.0 / 255.0);
     rnnet::RunOptions run;
     run.threads = options.threads;
+    const auto runNet = [&](const rnnet::RunOptions& runOptions) {
+      return options.netMirror ? rnnet::runMirrorAveraged(*model, srgb, result.depth.depth,
+                                                          runOptions, options.netHeight)
+                               : rnnet::runAtHeight(*model, srgb, result.depth.depth, runOptions,
+                                                    options.netHeight);
+    };
     if (options.netBase == ProcessOptions::NetBase::ManhattanDepth) {
       run.baseNormals = normals::snapToManhattan(normalsFromDepth(result.depth.depth), capture.top,
                                                  options.manhattan)
                             .normal;
     } else if (options.netBase == ProcessOptions::NetBase::ManhattanNet) {
       run.baseNormals =
-          normals::snapToManhattan(
-              rnnet::runAtHeight(*model, srgb, result.depth.depth, run, options.netHeight).normal,
-              capture.top, options.manhattan)
-              .normal;
+          normals::snapToManhattan(runNet(run).normal, capture.top, options.manhattan).normal;
     }
-    rnnet::Prediction prediction =
-        rnnet::runAtHeight(*model, srgb, result.depth.depth, run, options.netHeight);
+    rnnet::Prediction prediction = runNet(run);
     result.normal = prediction.normal;
     rnnetReflectance = prediction.reflectance;
     result.normalSource = model->isInt8() ? "rnnet int8" : "rnnet float";

@@ -59,6 +59,9 @@ struct ProcessOptions {
   // size. Measured end to end on 20 held-out rig synth rooms rendered at 512x1024 (v2 int8):
   // refined sMSE 0.01073 at 512 rows, 0.00703 at 256; normals unchanged (4.51 degrees).
   int netHeight = 256;
+  // RN-Net also run on the mirror image and the two averaged (pipeline/rnnet/run_mirrored.h):
+  // one more net run (~0.15 s at 256x512). Measured end to end in the README (v4 int8).
+  bool netMirror = true;
   // The refinement's starting reflectance with a model: RN-Net's, or image / shading (as without
   // a model), or their per-pixel geometric mean.
   enum class CoarseReflectance { Net, Shading, Blend };

@@ -12,6 +12,7 @@ add_library(rig_rnnet
   model_file.cpp
   ops.cpp
   quantize.cpp
+  run_mirrored.cpp
   run_scaled.cpp
   tensor.cpp
   thread_pool.cpp

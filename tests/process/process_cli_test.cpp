@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "pipeline/core/checksum.h"
@@ -72,6 +73,25 @@ TEST_F(ProcessCli, WritesACompleteFolderWhoseChecksumsVerify) {
   EXPECT_EQ(lineCount(overwrite.output), 1u) << "--quiet prints only the result line";
 }
 
+TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectance) {
+  std::map<std::string, cv::Mat> reflectance;
+  for (const std::string mode : {"default", "off"}) {
+    const fs::path out = root_ / ("mirror_" + mode);
+    const std::string flag = mode == "default" ? "" : " --net-mirror off";
+    const auto run = runRig("process " + pairArgs() + flag + " --quiet --out " + out.string());
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    std::ifstream in(out / "manifest.json");
+    const nlohmann::json manifest = nlohmann::json::parse(in);
+    EXPECT_EQ(manifest["parameters"]["net"]["mirror"].get<bool>(), mode == "default");
+    reflectance[mode] = rig::readExr((out / "reflectance.exr").string());
+  }
+  ASSERT_EQ(reflectance["default"].size(), reflectance["off"].size());
+  const double meanChange = cv::norm(reflectance["default"], reflectance["off"], cv::NORM_L1) /
+                            reflectance["off"].total() / 3;
+  EXPECT_GT(meanChange, 1e-4) << "the mirrored run was not used";
+  EXPECT_LT(meanChange, 0.1) << "the average is far from a single run";
+}
+
 TEST_F(ProcessCli, BadInputGivesOneLineAndNoFolder) {
   const fs::path out = root_ / "bad";
   // Bottom of another size.
@@ -86,6 +106,10 @@ TEST_F(ProcessCli, BadInputGivesOneLineAndNoFolder) {
   // A bad number, a missing file, a model file that does not load.
   run = runRig("process " + pairArgs() + " --baseline -1 --model none --out " + out.string());
   EXPECT_EQ(run.exitCode, 2) << run.output;
+  run = runRig("process " + pairArgs() + " --net-mirror maybe --out " + out.string());
+  EXPECT_EQ(run.exitCode, 2) << run.output;
+  EXPECT_EQ(lineCount(run.output), 1u) << run.output;
+  EXPECT_NE(run.output.find("--net-mirror"), std::string::npos) << run.output;
   run = runRig("process --top " + room("nope.png") + " --bottom " + room("bottom.png") +
                " --baseline 0.2 --model none --out " + out.string());
   EXPECT_EQ(run.exitCode, 1);

@@ -4,6 +4,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/rnnet/model.h"
+#include "pipeline/rnnet/run_mirrored.h"
 #include "pipeline/rnnet/run_scaled.h"
 #include "tests/rnnet/test_support.h"
 
@@ -99,6 +100,46 @@ TEST_F(RunAtHeight, AHeightTheNetCannotTakeIsOneClearError) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(MirrorNormals, ReversesTheColumnsAndNegatesOnlyX) {
+  cv::Mat normal(1, 3, CV_32FC3);
+  normal.at<cv::Vec3f>(0, 0) = {0.6f, 0.f, -0.8f};
+  normal.at<cv::Vec3f>(0, 1) = {0.f, 1.f, 0.f};
+  normal.at<cv::Vec3f>(0, 2) = {-0.28f, 0.96f, 0.f};
+  const cv::Mat mirrored = mirrorNormals(normal);
+  EXPECT_EQ(mirrored.at<cv::Vec3f>(0, 0), cv::Vec3f(0.28f, 0.96f, 0.f));
+  EXPECT_EQ(mirrored.at<cv::Vec3f>(0, 1), cv::Vec3f(-0.f, 1.f, 0.f));
+  EXPECT_EQ(mirrored.at<cv::Vec3f>(0, 2), cv::Vec3f(-0.6f, 0.f, -0.8f));
+  EXPECT_EQ(cv::norm(mirrorNormals(mirrored), normal, cv::NORM_INF), 0.0) << "an involution";
+}
+
+TEST_F(RunAtHeight, MirrorAveragedRunIsMirrorEquivariantWithUnitNormals) {
+  cv::Mat rgb, depth;
+  input(256, 512, rgb, depth);
+  const Prediction averaged = runMirrorAveraged(*model_, rgb, depth, {}, 128);
+  ASSERT_EQ(averaged.reflectance.size(), rgb.size());
+  ASSERT_EQ(averaged.normal.size(), rgb.size());
+  cv::Mat mirroredRgb, mirroredDepth;
+  cv::flip(rgb, mirroredRgb, 1);
+  cv::flip(depth, mirroredDepth, 1);
+  const Prediction ofMirror = runMirrorAveraged(*model_, mirroredRgb, mirroredDepth, {}, 128);
+  cv::Mat reflectanceBack;
+  cv::flip(ofMirror.reflectance, reflectanceBack, 1);
+  EXPECT_LT(cv::norm(reflectanceBack, averaged.reflectance, cv::NORM_INF), 1e-5);
+  EXPECT_LT(cv::norm(mirrorNormals(ofMirror.normal), averaged.normal, cv::NORM_INF), 1e-5);
+  double worst = 0;
+  for (int v = 0; v < 256; ++v) {
+    for (int u = 0; u < 512; ++u) {
+      worst = std::max(worst, std::abs(cv::norm(averaged.normal.at<cv::Vec3f>(v, u)) - 1.0));
+    }
+  }
+  EXPECT_LT(worst, 1e-4);
+  // The net itself is not mirror-symmetric, so the average is a different, nearby answer.
+  const Prediction single = runAtHeight(*model_, rgb, depth, {}, 128);
+  EXPECT_GT(cv::norm(single.reflectance, averaged.reflectance, cv::NORM_INF), 0.0);
+  EXPECT_LT(cv::norm(single.reflectance, averaged.reflectance, cv::NORM_L1) / rgb.total() / 3,
+            0.1);
 }
 
 }  // namespace

@@ -84,6 +84,8 @@ int runProcess(int argc, char** argv) {
              "run RN-Net at H x 2H (its training size; a multiple of 128) and enlarge its outputs; "
              "0 = input size",
              std::to_string(rig::process::ProcessOptions().netHeight))
+      .value("net-mirror", "on|off",
+             "also run RN-Net on the mirror image and average the two (one more net run)", "on")
       .value("depth", "EXR", "known depth (e.g. ground truth) instead of stereo, for experiments")
       .value("normals", "EXR|PNG",
              "known normals (EXR xyz or the lrg360 PNG code) instead of estimated, for experiments")
@@ -152,6 +154,11 @@ int runProcess(int argc, char** argv) {
     throw rig::cli::UsageError("--net-base: '" + netBase +
                                "' is not depth, manhattan-depth or manhattan-net");
   }
+  const std::string netMirror = options.text("net-mirror");
+  if (netMirror != "on" && netMirror != "off") {
+    throw rig::cli::UsageError("--net-mirror: '" + netMirror + "' is neither on nor off");
+  }
+  settings.netMirror = netMirror == "on";
   settings.netHeight = static_cast<int>(options.integer("net-height"));
   if (settings.netHeight < 0 || settings.netHeight > 8192) {
     throw rig::cli::UsageError("--net-height must be 0..8192");
@@ -258,6 +265,7 @@ int runProcess(int argc, char** argv) {
         {"threads", settings.threads},
         {"sphere_radius_m", settings.sphereRadius},
         {"map_height", settings.mapHeight > 0 ? settings.mapHeight : capture.top.rows},
+        {"net", {{"height", settings.netHeight}, {"mirror", settings.netMirror}}},
         {"refine",
          {{"lambda_reflectance", settings.refine.lambdaReflectance},
           {"lambda_shading", settings.refine.lambdaShading},
