@@ -20,8 +20,10 @@ Prediction runMirrorAveraged(const Model& model, const cv::Mat& rgb, const cv::M
   cv::flip(rgb, mirroredRgb, 1);
   cv::flip(depth, mirroredDepth, 1);
   RunOptions mirroredOptions = options;
-  if (!options.baseNormals.empty()) mirroredOptions.baseNormals = mirrorNormals(options.baseNormals);
-  const Prediction mirrored = runAtHeight(model, mirroredRgb, mirroredDepth, mirroredOptions, height);
+  if (!options.baseNormals.empty())
+    mirroredOptions.baseNormals = mirrorNormals(options.baseNormals);
+  const Prediction mirrored =
+      runAtHeight(model, mirroredRgb, mirroredDepth, mirroredOptions, height);
 
   Prediction result;
   cv::Mat reflectanceBack;

@@ -138,8 +138,7 @@ TEST_F(RunAtHeight, MirrorAveragedRunIsMirrorEquivariantWithUnitNormals) {
   // The net itself is not mirror-symmetric, so the average is a different, nearby answer.
   const Prediction single = runAtHeight(*model_, rgb, depth, {}, 128);
   EXPECT_GT(cv::norm(single.reflectance, averaged.reflectance, cv::NORM_INF), 0.0);
-  EXPECT_LT(cv::norm(single.reflectance, averaged.reflectance, cv::NORM_L1) / rgb.total() / 3,
-            0.1);
+  EXPECT_LT(cv::norm(single.reflectance, averaged.reflectance, cv::NORM_L1) / rgb.total() / 3, 0.1);
 }
 
 }  // namespace
