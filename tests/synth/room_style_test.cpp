@@ -68,10 +68,62 @@ TEST(RoomStyle, DarkRoomsRenderDarkerReflectanceAndSayTheirStyle) {
   EXPECT_LT(darkMean, 0.85 * classicMean) << darkMean / 4 << " vs " << classicMean / 4;
 }
 
+TEST(RoomStyle, WardrobesStandOnTheFloorUnderTheCeiling) {
+  int wardrobes = 0;
+  constexpr int kRooms = 10;
+  for (uint32_t seed = 1; seed <= kRooms; ++seed) {
+    const auto plain = generateRoom(seed, 0.2);
+    const auto fitted = generateRoom(seed, 0.2, 4);
+    ASSERT_FALSE(std::any_of(plain->objects.begin(), plain->objects.end(),
+                             [](const SceneObject& o) { return o.type == "wardrobe"; }));
+    for (const SceneObject& object : fitted->objects) {
+      if (object.type != "wardrobe") continue;
+      ++wardrobes;
+      const Room& room = fitted->room;
+      EXPECT_NEAR(object.position.y() + object.size.y() / 2, room.floorY, 0.01) << "on the floor";
+      EXPECT_GE(object.position.y() - object.size.y() / 2, room.ceilingY - 1e-6) << "under it";
+      EXPECT_GE(object.size.y(), 1.9 - 1e-9);
+      // Nothing it is made of contains a camera.
+      EXPECT_LT(fitted->solidContaining(Eigen::Vector3d::Zero(), 0.05), 0);
+    }
+  }
+  EXPECT_GE(wardrobes, 3 * kRooms) << "most of the 4 asked for per room find a free wall";
+}
+
+TEST(RoomStyle, NoirRoomsHaveMoreBlackThanDarkOnes) {
+  double darkBlack = 0, noirBlack = 0;
+  for (uint32_t seed = 10; seed <= 15; ++seed) {
+    SynthOptions options;
+    options.seed = seed;
+    options.height = 32;
+    options.width = 64;
+    options.supersample = 1;
+    options.style = RoomStyle::Dark;
+    const auto blackShare = [](const cv::Mat& reflectance) {
+      int black = 0;
+      reflectance.forEach<cv::Vec3f>([&](const cv::Vec3f& r, const int*) {
+        if (std::max({r[0], r[1], r[2]}) < 0.012f) ++black;  // sRGB < 0.1
+      });
+      return static_cast<double>(black) / reflectance.total();
+    };
+    darkBlack += blackShare(synthesize(options).top.reflectance);
+    options.style = RoomStyle::Noir;
+    const SynthResult noir = synthesize(options);
+    noirBlack += blackShare(noir.top.reflectance);
+    const auto& objects = noir.scene->objects;
+    EXPECT_TRUE(std::any_of(objects.begin(), objects.end(),
+                            [](const SceneObject& o) { return o.type == "wardrobe"; }))
+        << "seed " << seed;
+  }
+  EXPECT_GT(noirBlack, 1.5 * darkBlack) << noirBlack / 6 << " vs " << darkBlack / 6;
+}
+
 TEST(RoomStyle, NamesParseAndAnUnknownStyleIsRefused) {
   EXPECT_EQ(parseRoomStyle("classic"), RoomStyle::Classic);
   EXPECT_EQ(parseRoomStyle("dark"), RoomStyle::Dark);
+  EXPECT_EQ(parseRoomStyle("noir"), RoomStyle::Noir);
   EXPECT_STREQ(roomStyleName(RoomStyle::Dark), "dark");
+  EXPECT_STREQ(roomStyleName(RoomStyle::Noir), "noir");
   EXPECT_THROW(parseRoomStyle("gloomy"), Error);
 }
 

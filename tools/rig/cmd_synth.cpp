@@ -88,9 +88,10 @@ int runSynth(int argc, char** argv) {
   rig::cli::Options options("synth", kSummary);
   options.required("out", "DIR", "output folder (written as DIR.partial, then renamed)")
       .value("seed", "N", "room seed, 0..4294967295", "1")
-      .value("style", "classic|dark",
+      .value("style", "classic|dark|noir",
              "classic bright rooms, or the same layout as a dark modern interior (grey "
-             "concrete, dark wood, black furniture, uneven light)",
+             "concrete, dark wood, black furniture, uneven light), or noir: dark with 3-5 "
+             "floor-to-ceiling wardrobes and four fifths of the furniture black",
              "classic")
       .flag("specular",
             "add clear-coat reflections (a sheen on everything, glossy floors and furniture); "

@@ -48,7 +48,8 @@ Matrix3d yawFrame(double yaw) {
 
 class RoomBuilder {
  public:
-  RoomBuilder(Scene& scene, uint32_t seed) : scene_(scene), rng_(seed) {}
+  RoomBuilder(Scene& scene, uint32_t seed, int wardrobes)
+      : scene_(scene), rng_(seed), wardrobes_(wardrobes) {}
 
   void build() {
     buildShell();
@@ -57,6 +58,8 @@ class RoomBuilder {
     const int windows = uniformInt(rng_, 0, 2);
     for (int i = 0; i < windows; ++i) addWindow();
     if (uniform(rng_) < 0.6) addRug();
+    // Before the other furniture, which would otherwise leave them no wall.
+    for (int i = 0; i < wardrobes_; ++i) addWardrobe();
     // Bigger rooms get more furniture so they do not look empty.
     const double area = scene_.room.extent.x() * scene_.room.extent.y();
     const int pieces = uniformInt(rng_, 4, 8) + static_cast<int>(area / 10.0);
@@ -636,6 +639,37 @@ class RoomBuilder {
     }
   }
 
+  // A tall cabinet with 1-5 door panels, as in fitted bedrooms and kitchens: the large flat
+  // lacquered fronts that lrg360's bedroom has and the other pieces here are too small to give.
+  void addWardrobe() {
+    const double roomHeight = scene_.room.floorY - scene_.room.ceilingY;
+    const double w = uniform(rng_, 0.8, 2.4), d = uniform(rng_, 0.5, 0.62);
+    const double h =
+        uniform(rng_) < 0.5 ? roomHeight - 0.004 : uniform(rng_, 1.9, roomHeight - 0.1);
+    Placement at;
+    int wall;
+    double centre;
+    if (!findWallSlot(w, d, at, wall, centre)) return;
+    claim(wall, centre, w, footprint(at, -w / 2, w / 2, 0, d));
+    beginObject("wardrobe", at, Vector3d(w, h, d), Vector3d(0, -h / 2, d / 2));
+    const int bodyM = material(randomPaintedMaterial(rng_));
+    const int frontM = uniform(rng_) < 0.7 ? bodyM : material(randomPaintedMaterial(rng_));
+    const int handleM =
+        material(plainMaterial("handle", Vector3d::Constant(uniform(rng_, 0.3, 0.6))));
+    addBox(at, {-w / 2, -h, 0}, {w / 2, -0.06, d - 0.02}, bodyM);
+    addBox(at, {-w / 2 + 0.02, -0.06, 0.02}, {w / 2 - 0.02, 0, d - 0.04}, bodyM);  // plinth
+    const int doors = std::clamp(static_cast<int>(std::lround(w / uniform(rng_, 0.4, 0.6))), 1, 5);
+    const double dw = w / doors;
+    const bool handles = uniform(rng_) < 0.6;
+    for (int k = 0; k < doors; ++k) {
+      const double x0 = -w / 2 + k * dw;
+      addBox(at, {x0 + 0.003, -h + 0.01, d - 0.02}, {x0 + dw - 0.003, -0.065, d}, frontM);
+      if (!handles) continue;
+      const double hx = k % 2 == 0 ? x0 + dw - 0.05 : x0 + 0.05;
+      addBox(at, {hx - 0.008, -1.25, d}, {hx + 0.008, -0.85, d + 0.025}, handleM);
+    }
+  }
+
   void addChair() {
     const double s = uniform(rng_, 0.4, 0.5), h = uniform(rng_, 0.42, 0.48);
     Placement at;
@@ -720,6 +754,7 @@ class RoomBuilder {
 
   Scene& scene_;
   std::mt19937 rng_;
+  int wardrobes_;
   std::vector<Wall> walls_;
   std::vector<Footprint> occupied_;
   std::pair<Vector2d, Vector2d> bounds_;
@@ -727,9 +762,9 @@ class RoomBuilder {
 
 }  // namespace
 
-std::unique_ptr<Scene> generateRoom(uint32_t seed, double /*baseline*/) {
+std::unique_ptr<Scene> generateRoom(uint32_t seed, double /*baseline*/, int wardrobes) {
   auto scene = std::make_unique<Scene>();
-  RoomBuilder(*scene, seed).build();
+  RoomBuilder(*scene, seed, wardrobes).build();
   scene->finalize();
   return scene;
 }

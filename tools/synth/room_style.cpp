@@ -59,14 +59,14 @@ Material darkFloor(const Material& original, std::mt19937& rng) {
 }
 
 // Furniture and fittings: many black or dark grey, the rest kept but often darker.
-Material darkFurniture(const Material& original, std::mt19937& rng) {
+Material darkFurniture(const Material& original, std::mt19937& rng, double blackShare) {
   if (original.name.rfind("decor", 0) == 0 && uniform(rng) < 0.6) return original;
   const double choice = uniform(rng);
-  if (choice < 0.5) {
+  if (choice < blackShare) {
     const double black = std::exp(uniform(rng, std::log(0.001), std::log(0.03)));
     return makeMaterial("black", Pattern::Paint, grey(black, rng, 0.15), Vector3d::Zero(), 1, rng);
   }
-  if (choice < 0.7) {
+  if (choice < blackShare + 0.2) {
     return makeMaterial("dark grey", Pattern::Paint, grey(uniform(rng, 0.04, 0.15), rng, 0.08),
                         Vector3d::Zero(), 1, rng);
   }
@@ -80,23 +80,31 @@ Material darkFurniture(const Material& original, std::mt19937& rng) {
 }  // namespace
 
 const char* roomStyleName(RoomStyle style) {
-  return style == RoomStyle::Dark ? "dark" : "classic";
+  switch (style) {
+    case RoomStyle::Dark:
+      return "dark";
+    case RoomStyle::Noir:
+      return "noir";
+    default:
+      return "classic";
+  }
 }
 
 RoomStyle parseRoomStyle(const std::string& text) {
   if (text == "classic") return RoomStyle::Classic;
   if (text == "dark") return RoomStyle::Dark;
-  throw Error("room style '" + text + "' is not classic or dark");
+  if (text == "noir") return RoomStyle::Noir;
+  throw Error("room style '" + text + "' is not classic, dark or noir");
 }
 
-void applyDarkInteriorStyle(Scene& scene, uint32_t seed) {
+void applyDarkInteriorStyle(Scene& scene, uint32_t seed, double blackShare) {
   if (scene.materials.size() < 3) throw Error("dark style: the room has no shell materials");
   std::mt19937 rng(seed ^ 0xda4c0b1eU);
   scene.materials[0] = darkWall(scene.materials[0], rng);
   scene.materials[1] = darkFloor(scene.materials[1], rng);
   for (size_t i = 3; i < scene.materials.size(); ++i) {        // 2, the ceiling, stays light
     if (scene.materials[i].name == "light housing") continue;  // the ceiling lights' casing
-    Material repainted = darkFurniture(scene.materials[i], rng);
+    Material repainted = darkFurniture(scene.materials[i], rng, blackShare);
     // The style darkens: a piece already darker than its new paint (black metal) stays.
     if (repainted.base.mean() < scene.materials[i].base.mean()) scene.materials[i] = repainted;
   }

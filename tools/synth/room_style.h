@@ -11,15 +11,18 @@
 
 namespace rig::synth {
 
-enum class RoomStyle { Classic, Dark };
+// Noir: the dark style with 3-5 floor-to-ceiling wardrobes added and four fifths of the
+// furniture black (against half), for large black lacquered fronts like those of lrg360's bedroom.
+enum class RoomStyle { Classic, Dark, Noir };
 
 const char* roomStyleName(RoomStyle style);
-// Throws rig::Error for anything but "classic" or "dark".
+// Throws rig::Error for anything but "classic", "dark" or "noir".
 RoomStyle parseRoomStyle(const std::string& text);
 
 // Repaints a generated room in the dark modern style and reweights its lights. Draws from its
 // own generator seeded by `seed`, so the layout (and every classic room) stays as it was.
 // Expects the shell's wall, floor and ceiling materials at indices 0, 1, 2 (generateRoom).
-void applyDarkInteriorStyle(Scene& scene, uint32_t seed);
+// blackShare: the share of furniture materials painted black (0.5 in the dark style).
+void applyDarkInteriorStyle(Scene& scene, uint32_t seed, double blackShare = 0.5);
 
 }  // namespace rig::synth

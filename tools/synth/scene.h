@@ -63,8 +63,10 @@ struct Scene {
 };
 
 // Builds the room for `seed`. The cameras are at the origin and (0, baseline, 0); nothing is
-// placed within 0.6 m (horizontally) of them.
-std::unique_ptr<Scene> generateRoom(uint32_t seed, double baseline);
+// placed within 0.6 m (horizontally) of them. `wardrobes` > 0 tall cabinets (up to the ceiling)
+// are placed before the other furniture (so the rest of the layout differs); with 0 the room is
+// the one every earlier version built for the seed.
+std::unique_ptr<Scene> generateRoom(uint32_t seed, double baseline, int wardrobes = 0);
 
 // World frame with columns (x, y, z) whose z is `normal`, x is `xHint` made orthogonal.
 Eigen::Matrix3d frameFromNormal(const Eigen::Vector3d& normal, const Eigen::Vector3d& xHint);

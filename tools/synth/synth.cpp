@@ -144,8 +144,10 @@ SynthResult synthesize(const SynthOptions& options) {
     throw Error("image size must be W = 2H with H >= 4");
   }
   SynthResult result;
-  result.scene = generateRoom(options.seed, options.baseline);
+  const bool noir = options.style == RoomStyle::Noir;
+  result.scene = generateRoom(options.seed, options.baseline, noir ? 3 + options.seed % 3 : 0);
   if (options.style == RoomStyle::Dark) applyDarkInteriorStyle(*result.scene, options.seed);
+  if (noir) applyDarkInteriorStyle(*result.scene, options.seed, 0.8);
   if (options.specular) applySpecularFinish(*result.scene, options.seed);
   Scene& scene = *result.scene;
   if (options.board) {
