@@ -169,7 +169,8 @@ bool predictsSrgbReflectance(const Graph& graph) {
 }
 
 Prediction Model::run(const cv::Mat& rgb, const cv::Mat& depth, const RunOptions& options) const {
-  auto outputs = runTensor(makeNetworkInput(rgb, depth, graph_.inputChannels, options.baseNormals), options);
+  auto outputs =
+      runTensor(makeNetworkInput(rgb, depth, graph_.inputChannels, options.baseNormals), options);
   Prediction p{toMat(outputs.first), toMat(outputs.second)};
   recycle(std::move(outputs));
   if (predictsSrgbReflectance(graph_)) {

@@ -10,8 +10,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <ostream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "tests/support/rig_cli.h"
 
@@ -26,7 +26,9 @@ struct Bounds {
   double smseFull, smseMid;      // the paper's (classroom) or ours + 3 % (bedroom)
 };
 
-void PrintTo(const Bounds& bounds, std::ostream* os) { *os << bounds.scene; }
+void PrintTo(const Bounds& bounds, std::ostream* os) {
+  *os << bounds.scene;
+}
 
 class Lrg360Process : public ::testing::TestWithParam<Bounds> {};
 

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "pipeline/core/color.h"
+#include "pipeline/core/depth_normals.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/refine/refine.h"
-#include "pipeline/core/depth_normals.h"
 #include "pipeline/shading/shading_map.h"
 #include "tools/eval/metrics.h"
 #include "tools/shading/degraded_reflectance.h"
@@ -75,8 +75,8 @@ int main(int argc, char** argv) try {
     const cv::Mat depth = rig::readExr(dir + "/depth.exr");
     const cv::Mat gtShading = rig::readExr(dir + "/shading.exr");
     const cv::Mat gtReflectance = rig::readExr(dir + "/reflectance.exr");
-    const cv::Mat normals = normalsFrom == "gt" ? rig::readExr(dir + "/normal.exr")
-                                                : rig::normalsFromDepth(depth);
+    const cv::Mat normals =
+        normalsFrom == "gt" ? rig::readExr(dir + "/normal.exr") : rig::normalsFromDepth(depth);
     const cv::Mat r0 = rig::shading::degradedReflectance(gtReflectance, gtShading, 1);
     const cv::Mat s0 = rig::shading::shadingMap(top, depth, normals);
     const auto start = std::chrono::steady_clock::now();

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/depth_normals.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/core/point_cloud.h"
-#include "pipeline/core/depth_normals.h"
 #include "pipeline/shading/exact_shading.h"
 #include "pipeline/shading/shading_map.h"
 
@@ -87,8 +87,8 @@ int main(int argc, char** argv) try {
     const cv::Mat depth = rig::readExr(dir + "/depth.exr");
     const cv::Mat gt = rig::readExr(dir + "/shading.exr");
     const cv::Mat reflectance = rig::readExr(dir + "/reflectance.exr");
-    const cv::Mat normals = args.normals == "gt" ? rig::readExr(dir + "/normal.exr")
-                                                 : rig::normalsFromDepth(depth);
+    const cv::Mat normals =
+        args.normals == "gt" ? rig::readExr(dir + "/normal.exr") : rig::normalsFromDepth(depth);
     rig::shading::ShadingStats stats;
     const std::clock_t cpuStart = std::clock();
     const auto start = std::chrono::steady_clock::now();

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tools/synth/noise.h"
 #include "pipeline/core/parallel_for.h"
+#include "tools/synth/noise.h"
 
 namespace rig::synth {
 
