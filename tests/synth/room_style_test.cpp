@@ -13,6 +13,16 @@
 namespace rig::synth {
 namespace {
 
+// A 32x64 render with one sample per pixel: enough to compare styles' reflectance.
+SynthOptions tinyRoom(uint32_t seed) {
+  SynthOptions options;
+  options.seed = seed;
+  options.height = 32;
+  options.width = 64;
+  options.supersample = 1;
+  return options;
+}
+
 TEST(RoomStyle, DarkKeepsTheLayoutAndRepaintsWithDarkMaterials) {
   int nearBlack = 0, furnitureMaterials = 0, darkerFloors = 0;
   constexpr int kRooms = 12;
@@ -51,11 +61,7 @@ TEST(RoomStyle, DarkKeepsTheLayoutAndRepaintsWithDarkMaterials) {
 TEST(RoomStyle, DarkRoomsRenderDarkerReflectanceAndSayTheirStyle) {
   double classicMean = 0, darkMean = 0;
   for (uint32_t seed = 3; seed <= 6; ++seed) {
-    SynthOptions options;
-    options.seed = seed;
-    options.height = 32;
-    options.width = 64;
-    options.supersample = 1;
+    SynthOptions options = tinyRoom(seed);
     classicMean += cv::mean(synthesize(options).top.reflectance)[1];
     options.style = RoomStyle::Dark;
     const SynthResult dark = synthesize(options);
@@ -83,9 +89,9 @@ TEST(RoomStyle, WardrobesStandOnTheFloorUnderTheCeiling) {
       EXPECT_NEAR(object.position.y() + object.size.y() / 2, room.floorY, 0.01) << "on the floor";
       EXPECT_GE(object.position.y() - object.size.y() / 2, room.ceilingY - 1e-6) << "under it";
       EXPECT_GE(object.size.y(), 1.9 - 1e-9);
-      // Nothing it is made of contains a camera.
-      EXPECT_LT(fitted->solidContaining(Eigen::Vector3d::Zero(), 0.05), 0);
     }
+    // Nothing the wardrobes are made of contains the camera.
+    EXPECT_LT(fitted->solidContaining(Eigen::Vector3d::Zero(), 0.05), 0) << "seed " << seed;
   }
   EXPECT_GE(wardrobes, 3 * kRooms) << "most of the 4 asked for per room find a free wall";
 }
@@ -93,11 +99,7 @@ TEST(RoomStyle, WardrobesStandOnTheFloorUnderTheCeiling) {
 TEST(RoomStyle, NoirRoomsHaveMoreBlackThanDarkOnes) {
   double darkBlack = 0, noirBlack = 0;
   for (uint32_t seed = 10; seed <= 15; ++seed) {
-    SynthOptions options;
-    options.seed = seed;
-    options.height = 32;
-    options.width = 64;
-    options.supersample = 1;
+    SynthOptions options = tinyRoom(seed);
     options.style = RoomStyle::Dark;
     const auto blackShare = [](const cv::Mat& reflectance) {
       int black = 0;

@@ -22,7 +22,14 @@ RoomStyle parseRoomStyle(const std::string& text);
 // Repaints a generated room in the dark modern style and reweights its lights. Draws from its
 // own generator seeded by `seed`, so the layout (and every classic room) stays as it was.
 // Expects the shell's wall, floor and ceiling materials at indices 0, 1, 2 (generateRoom).
-// blackShare: the share of furniture materials painted black (0.5 in the dark style).
-void applyDarkInteriorStyle(Scene& scene, uint32_t seed, double blackShare = 0.5);
+// blackShare: the share of furniture materials painted black.
+constexpr double kDarkBlackShare = 0.5;
+constexpr double kNoirBlackShare = 0.8;
+void applyDarkInteriorStyle(Scene& scene, uint32_t seed, double blackShare = kDarkBlackShare);
+
+// The wardrobes generateRoom places in a noir room: 3-5, from the seed.
+inline int noirWardrobes(uint32_t seed) {
+  return 3 + static_cast<int>(seed % 3);
+}
 
 }  // namespace rig::synth

@@ -145,9 +145,11 @@ SynthResult synthesize(const SynthOptions& options) {
   }
   SynthResult result;
   const bool noir = options.style == RoomStyle::Noir;
-  result.scene = generateRoom(options.seed, options.baseline, noir ? 3 + options.seed % 3 : 0);
-  if (options.style == RoomStyle::Dark) applyDarkInteriorStyle(*result.scene, options.seed);
-  if (noir) applyDarkInteriorStyle(*result.scene, options.seed, 0.8);
+  result.scene =
+      generateRoom(options.seed, options.baseline, noir ? noirWardrobes(options.seed) : 0);
+  if (options.style != RoomStyle::Classic) {
+    applyDarkInteriorStyle(*result.scene, options.seed, noir ? kNoirBlackShare : kDarkBlackShare);
+  }
   if (options.specular) applySpecularFinish(*result.scene, options.seed);
   Scene& scene = *result.scene;
   if (options.board) {
