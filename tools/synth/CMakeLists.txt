@@ -2,6 +2,7 @@
 add_library(rig_synth
   bvh.cpp
   fisheye.cpp
+  glossy_lights.cpp
   lightmap.cpp
   material.cpp
   noise.cpp

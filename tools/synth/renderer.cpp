@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "pipeline/core/parallel_for.h"
+#include "tools/synth/glossy_lights.h"
 #include "tools/synth/specular_finish.h"
 
 namespace rig::synth {
@@ -21,13 +22,15 @@ struct Sample {
   Eigen::Vector3f radiance() const { return reflectance.cwiseProduct(shading) + specular; }
 };
 
-// Diffuse radiance arriving along a ray (one bounce: what the light maps give there).
+// Diffuse radiance arriving along a ray (one bounce: what the light maps give there). With
+// `skipEmitters` an emitter gives nothing (emittersInLobe has counted it); it still hides
+// what is behind it.
 Eigen::Vector3f incomingRadiance(const Scene& scene, const LightMap& lights, const Ray& ray,
-                                 double blur) {
+                                 double blur, bool skipEmitters) {
   const auto hit = scene.bvh.closestHit(ray, 1e-6, 1e30);
   if (!hit) return Eigen::Vector3f::Zero();
   const Primitive& p = scene.primitives[hit->primitive];
-  if (p.emits()) return p.emission;
+  if (p.emits()) return skipEmitters ? Eigen::Vector3f::Zero() : p.emission;
   // A blurred reflection shows no detail finer than the blur's footprint there.
   const double footprint = hit->distance * std::max(blur, 0.01);
   return surfaceAlbedo(scene, *hit, footprint).cast<float>().cwiseProduct(lights.shading(*hit));
@@ -35,10 +38,12 @@ Eigen::Vector3f incomingRadiance(const Scene& scene, const LightMap& lights, con
 
 // The clear-coat reflection of a material with Material::specular > 0. `jitter` in
 // [-0.5, 0.5]^2 (blurOffset) places the sample's mirror direction in the blur disk, so the
-// supersamples of a pixel average a blurred reflection.
+// supersamples of a pixel average a blurred reflection; emitters are integrated over the lobe
+// instead when `integrateEmitters` (glossy_lights.h).
 Eigen::Vector3f specularReflection(const Scene& scene, const LightMap& lights, const Ray& ray,
                                    const Hit& hit, const Material& material,
-                                   const Eigen::Vector3f& shading, const Eigen::Vector2d& jitter) {
+                                   const Eigen::Vector3f& shading, const Eigen::Vector2d& jitter,
+                                   bool integrateEmitters) {
   Eigen::Vector3d normal = hit.normal;
   if (normal.dot(ray.direction) > 0.0) normal = -normal;
   const double cosine = -normal.dot(ray.direction);
@@ -56,15 +61,24 @@ Eigen::Vector3f specularReflection(const Scene& scene, const LightMap& lights, c
           .normalized();
   if (direction.dot(normal) <= 0.0) direction = mirror;  // never into the surface
   const Ray reflected{hit.point + 1e-4 * normal, direction};
-  reflection += static_cast<float>(material.gloss * fresnel) *
-                incomingRadiance(scene, lights, reflected, material.glossBlur);
+  Eigen::Vector3f incoming =
+      incomingRadiance(scene, lights, reflected, material.glossBlur, integrateEmitters);
+  if (integrateEmitters) {
+    GlossLobe lobe;
+    lobe.origin = reflected.origin;
+    lobe.normal = normal;
+    lobe.frame = frame;
+    lobe.halfWidth = material.glossBlur;
+    incoming += emittersInLobe(scene, lobe);
+  }
+  reflection += static_cast<float>(material.gloss * fresnel) * incoming;
   return reflection;
 }
 
 // `sampleAngle` is the angular spacing of the samples (radians), which with the distance and
 // the obliquity of the surface gives the footprint the texture is band-limited to.
 Sample shade(const Scene& scene, const LightMap& lights, const Ray& ray, double sampleAngle,
-             const Eigen::Vector2d& jitter) {
+             const Eigen::Vector2d& jitter, bool integrateEmitters) {
   Sample sample;
   const auto hit = scene.bvh.closestHit(ray, 1e-6, 1e30);
   if (!hit) return sample;
@@ -81,8 +95,8 @@ Sample shade(const Scene& scene, const LightMap& lights, const Ray& ray, double 
     sample.shading = lights.shading(*hit);
     const Material& material = scene.materials[p.material];
     if (material.specular > 0.0) {
-      sample.specular =
-          specularReflection(scene, lights, ray, *hit, material, sample.shading, jitter);
+      sample.specular = specularReflection(scene, lights, ray, *hit, material, sample.shading,
+                                           jitter, integrateEmitters);
     }
   }
   return sample;
@@ -134,7 +148,8 @@ EquirectLayers renderEquirect(const Scene& scene, const LightMap& lights, const 
         for (int i = 0; i < n; ++i) {
           const double du = (i + 0.5) / n - 0.5, dv = (j + 0.5) / n - 0.5;
           const Ray ray{view.origin, view.rotation * grid.direction(u + du, v + dv)};
-          const Sample s = shade(scene, lights, ray, sampleAngle, blurOffset(u, v, i, j, n));
+          const Sample s = shade(scene, lights, ray, sampleAngle, blurOffset(u, v, i, j, n),
+                                 settings.integrateEmitters);
           radiance += s.radiance();
           reflectance += s.reflectance;
           shading += s.shading;
@@ -177,8 +192,9 @@ cv::Mat renderFisheye(const Scene& scene, const LightMap& lights, const CameraVi
           const Eigen::Vector2d offset((i + 0.5) / n - 0.5, (j + 0.5) / n - 0.5);
           const auto direction = lens.unproject(Eigen::Vector2d(x, y) + offset);
           if (!direction) continue;
-          const Sample s = shade(scene, lights, {view.origin, view.rotation * *direction},
-                                 sampleAngle, blurOffset(x, y, i, j, n));
+          const Sample s =
+              shade(scene, lights, {view.origin, view.rotation * *direction}, sampleAngle,
+                    blurOffset(x, y, i, j, n), settings.integrateEmitters);
           radiance += s.radiance();
         }
       }

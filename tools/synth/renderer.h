@@ -31,6 +31,9 @@ struct EquirectLayers {
 struct RenderSettings {
   int supersample = 2;  // n x n samples per pixel
   int threads = 2;
+  // Glossy reflections integrate the emitters over their lobe (glossy_lights.h); off, only
+  // the jittered rays see them: speckled, kept as the tests' reference.
+  bool integrateEmitters = true;
 };
 
 // Renders the equirect view; depth and normal only when `groundTruth`.
