@@ -1,7 +1,8 @@
-// rig synth --style dark: same layout as the classic room, darker materials, reweighted lights.
+// rig synth --style: dark and noir (the classic layout repainted, lights reweighted), classroom.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -120,12 +121,54 @@ TEST(RoomStyle, NoirRoomsHaveMoreBlackThanDarkOnes) {
   EXPECT_GT(noirBlack, 1.5 * darkBlack) << noirBlack / 6 << " vs " << darkBlack / 6;
 }
 
+TEST(RoomStyle, ClassroomsHaveRowsOfDesksFacingABoardAndWindowsAlongOneWall) {
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    const auto room = generateClassroom(seed, 0.2);
+    int desks = 0, boards = 0, windows = 0, pendants = 0;
+    double boardYaw = 0, windowYaw = 0;
+    std::vector<double> deskYaws;
+    for (const SceneObject& object : room->objects) {
+      if (object.type == "school desk") {
+        ++desks;
+        deskYaws.push_back(object.yawDegrees);
+        EXPECT_NEAR(object.position.y() + object.size.y() / 2, room->room.floorY, 0.01);
+        EXPECT_TRUE(room->room.containsPlan({object.position.x(), object.position.z()}, 0.2));
+      } else if (object.type == "board") {
+        ++boards;
+        boardYaw = object.yawDegrees;
+      } else if (object.type == "window") {
+        if (windows++ > 0) {
+          EXPECT_NEAR(object.yawDegrees, windowYaw, 1e-6) << "seed " << seed << ": one wall";
+        }
+        windowYaw = object.yawDegrees;
+      }
+    }
+    for (const Light& light : room->lights) pendants += light.type == "pendant lamp";
+    EXPECT_GE(desks, 8) << "seed " << seed;
+    EXPECT_EQ(boards, 1) << "seed " << seed;
+    EXPECT_GE(windows, 2) << "seed " << seed;
+    EXPECT_GE(pendants, 1) << "seed " << seed;
+    // The board's frame faces into the room; the desks face it, within their 7 degrees of
+    // scatter.
+    for (double yaw : deskYaws) {
+      const double turn = std::remainder(yaw - boardYaw - 180.0, 360.0);
+      EXPECT_LT(std::fabs(turn), 7.0) << "seed " << seed;
+    }
+    EXPECT_NEAR(std::fabs(std::remainder(windowYaw - boardYaw, 180.0)), 90.0, 1e-6)
+        << "the windows are on a wall next to the board's";
+    EXPECT_LT(room->solidContaining(Eigen::Vector3d::Zero(), 0.05), 0) << "seed " << seed;
+    EXPECT_LT(room->solidContaining(Eigen::Vector3d(0, 0.2, 0), 0.05), 0) << "seed " << seed;
+  }
+}
+
 TEST(RoomStyle, NamesParseAndAnUnknownStyleIsRefused) {
   EXPECT_EQ(parseRoomStyle("classic"), RoomStyle::Classic);
   EXPECT_EQ(parseRoomStyle("dark"), RoomStyle::Dark);
   EXPECT_EQ(parseRoomStyle("noir"), RoomStyle::Noir);
+  EXPECT_EQ(parseRoomStyle("classroom"), RoomStyle::Classroom);
   EXPECT_STREQ(roomStyleName(RoomStyle::Dark), "dark");
   EXPECT_STREQ(roomStyleName(RoomStyle::Noir), "noir");
+  EXPECT_STREQ(roomStyleName(RoomStyle::Classroom), "classroom");
   EXPECT_THROW(parseRoomStyle("gloomy"), Error);
 }
 

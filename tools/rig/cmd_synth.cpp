@@ -88,10 +88,11 @@ int runSynth(int argc, char** argv) {
   rig::cli::Options options("synth", kSummary);
   options.required("out", "DIR", "output folder (written as DIR.partial, then renamed)")
       .value("seed", "N", "room seed, 0..4294967295", "1")
-      .value("style", "classic|dark|noir",
+      .value("style", "classic|dark|noir|classroom",
              "classic bright rooms, or the same layout as a dark modern interior (grey "
              "concrete, dark wood, black furniture, uneven light), or noir: dark with 3-5 "
-             "floor-to-ceiling wardrobes and four fifths of the furniture black",
+             "floor-to-ceiling wardrobes and four fifths of the furniture black, or a "
+             "classroom: rows of wooden desks facing a board, tall windows along one wall",
              "classic")
       .flag("specular",
             "add clear-coat reflections (a sheen on everything, glossy floors and furniture); "

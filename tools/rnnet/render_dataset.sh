@@ -1,7 +1,7 @@
 #!/bin/bash
 # Renders RN-Net training/validation rooms with `rig synth` (one folder per seed, skips finished ones).
 # usage: render_dataset.sh RIG OUTDIR FIRST_SEED LAST_SEED [SIZE] [SUPERSAMPLE] [stereo|mono] [STYLE] [matte|specular]
-# STYLE is rig synth --style: classic (default), dark (dark modern interiors) or noir (dark with
+# STYLE is rig synth --style: classic (default), dark (dark modern interiors), classroom or noir (dark with
 # floor-to-ceiling wardrobes, mostly black furniture); "specular"
 # renders with rig synth --specular (clear-coat reflections; default matte).
 # With "stereo", bottom.png is kept and our own stereo depth of the pair (`rig depth`, what

@@ -85,6 +85,8 @@ const char* roomStyleName(RoomStyle style) {
       return "dark";
     case RoomStyle::Noir:
       return "noir";
+    case RoomStyle::Classroom:
+      return "classroom";
     default:
       return "classic";
   }
@@ -94,7 +96,8 @@ RoomStyle parseRoomStyle(const std::string& text) {
   if (text == "classic") return RoomStyle::Classic;
   if (text == "dark") return RoomStyle::Dark;
   if (text == "noir") return RoomStyle::Noir;
-  throw Error("room style '" + text + "' is not classic, dark or noir");
+  if (text == "classroom") return RoomStyle::Classroom;
+  throw Error("room style '" + text + "' is not classic, dark, noir or classroom");
 }
 
 void applyDarkInteriorStyle(Scene& scene, uint32_t seed, double blackShare) {

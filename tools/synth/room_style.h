@@ -13,10 +13,12 @@ namespace rig::synth {
 
 // Noir: the dark style with 3-5 floor-to-ceiling wardrobes added and four fifths of the
 // furniture black (against half), for large black lacquered fronts like those of lrg360's bedroom.
-enum class RoomStyle { Classic, Dark, Noir };
+// Classroom: generateClassroom's layout (desks in rows, a board, windows along one wall) in its
+// own warm palette, not restyled.
+enum class RoomStyle { Classic, Dark, Noir, Classroom };
 
 const char* roomStyleName(RoomStyle style);
-// Throws rig::Error for anything but "classic", "dark" or "noir".
+// Throws rig::Error for anything but "classic", "dark", "noir" or "classroom".
 RoomStyle parseRoomStyle(const std::string& text);
 
 // Repaints a generated room in the dark modern style and reweights its lights. Draws from its

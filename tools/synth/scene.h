@@ -67,6 +67,9 @@ struct Scene {
 // are placed before the other furniture (so the rest of the layout differs); with 0 the room is
 // the one every earlier version built for the seed.
 std::unique_ptr<Scene> generateRoom(uint32_t seed, double baseline, int wardrobes = 0);
+// A classroom for `seed`: rows of school desks and chairs facing a board, 2-4 tall windows
+// along the next wall, a wooden dado, pendant globes (the same camera clearance).
+std::unique_ptr<Scene> generateClassroom(uint32_t seed, double baseline);
 
 // World frame with columns (x, y, z) whose z is `normal`, x is `xHint` made orthogonal.
 Eigen::Matrix3d frameFromNormal(const Eigen::Vector3d& normal, const Eigen::Vector3d& xHint);

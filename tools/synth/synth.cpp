@@ -145,9 +145,13 @@ SynthResult synthesize(const SynthOptions& options) {
   }
   SynthResult result;
   const bool noir = options.style == RoomStyle::Noir;
-  result.scene =
-      generateRoom(options.seed, options.baseline, noir ? noirWardrobes(options.seed) : 0);
-  if (options.style != RoomStyle::Classic) {
+  if (options.style == RoomStyle::Classroom) {
+    result.scene = generateClassroom(options.seed, options.baseline);
+  } else {
+    result.scene =
+        generateRoom(options.seed, options.baseline, noir ? noirWardrobes(options.seed) : 0);
+  }
+  if (options.style == RoomStyle::Dark || noir) {
     applyDarkInteriorStyle(*result.scene, options.seed, noir ? kNoirBlackShare : kDarkBlackShare);
   }
   if (options.specular) applySpecularFinish(*result.scene, options.seed);
