@@ -127,10 +127,14 @@ double visibleShare(const Scene& scene, const Light& light, const GlossLobe& lob
 
 }  // namespace
 
-double lobeCoverage(const Primitive& emitter, const GlossLobe& lobe) {
-  const Polygon covered = projectedInLobe(emitter, lobe);
+// Share of the lobe's square a clipped outline covers.
+double coverageOf(const Polygon& covered, const GlossLobe& lobe) {
   if (covered.size() < 3) return 0.0;
   return std::min(area(covered) / (4.0 * lobe.halfWidth * lobe.halfWidth), 1.0);
+}
+
+double lobeCoverage(const Primitive& emitter, const GlossLobe& lobe) {
+  return coverageOf(projectedInLobe(emitter, lobe), lobe);
 }
 
 Eigen::Vector3f emittersInLobe(const Scene& scene, const GlossLobe& lobe) {
@@ -138,8 +142,7 @@ Eigen::Vector3f emittersInLobe(const Scene& scene, const GlossLobe& lobe) {
   for (const Light& light : scene.lights) {
     const Primitive& emitter = scene.primitives[light.primitive];
     const Polygon covered = projectedInLobe(emitter, lobe);
-    if (covered.size() < 3) continue;
-    const double coverage = std::min(area(covered) / (4.0 * lobe.halfWidth * lobe.halfWidth), 1.0);
+    const double coverage = coverageOf(covered, lobe);
     if (coverage <= 0.0) continue;
     gathered +=
         static_cast<float>(coverage * visibleShare(scene, light, lobe, covered)) * emitter.emission;
