@@ -346,9 +346,15 @@ void Daemon::Impl::tick() {
     }
   }
   if (options.exitWhenDone && hw.inputsDone && hw.inputsDone() && !machine.capturing() &&
-      machine.queuedRequests() == 0 && machine.pendingJobs() == 0 && !machine.calibrating() &&
+      machine.queuedRequests() == 0 && machine.pendingJobs() == 0 && !machine.solving() &&
       waiting.empty() && !active) {
-    info("loop", "replay finished and the queue is empty: stopping");
+    // A replay whose presses left it in calibration mode can never leave it: say so and stop
+    // rather than wait for a press that will not come.
+    if (machine.calibrating()) {
+      warn("loop", "replay finished in calibration mode (no finish press): stopping unsolved");
+    } else {
+      info("loop", "replay finished and the queue is empty: stopping");
+    }
     stopping = true;
   }
 }
@@ -463,12 +469,17 @@ void Daemon::Impl::accept(Request request, Event::Kind kind) {
   const bool capture = kind == Event::Kind::Click || kind == Event::Kind::CaptureRequest;
   if (!capture) {
     const bool wasCalibrating = machine.calibrating();
+    const bool wasQueued = machine.finishQueued();
     const auto actions = handle({kind, request.source, 1});
     std::string refusal;
     bool solving = false;
     for (const auto& a : actions) {
       if (a.kind == Action::Kind::Refuse) refusal = a.detail;
       if (a.kind == Action::Kind::RunCalibration) solving = true;
+    }
+    if (!wasQueued && machine.finishQueued()) {
+      info("calibration", "finish kept: solving once the shot under way is done");
+      solving = true;
     }
     if (!wasCalibrating && machine.calibrating()) {
       try {

@@ -162,7 +162,15 @@ std::vector<Action> StateMachine::handle(const Event& event) {
       if (finish) {
         if (!calibrating_) return {{Action::Kind::Refuse, "not in calibration mode"}};
         if (solving_) return {{Action::Kind::Refuse, "the calibration is being computed"}};
-        if (capturing_) return {{Action::Kind::Refuse, "a calibration shot is under way"}};
+        if (finishQueued_) {
+          return {{Action::Kind::Refuse, "the calibration is already queued after the shot"}};
+        }
+        // The user has said they are done: keep that and solve once the shot under way is in,
+        // rather than refusing a press that came a moment too early and staying in the mode.
+        if (capturing_) {
+          finishQueued_ = true;
+          return {};
+        }
         solving_ = true;
         return {{Action::Kind::RunCalibration, ""}};
       }
@@ -216,7 +224,10 @@ std::vector<Action> StateMachine::handle(const Event& event) {
     case K::CalibrationShotDone:
     case K::CalibrationShotFailed:
       capturing_ = false;
-      return {};
+      if (!finishQueued_) return {};
+      finishQueued_ = false;
+      solving_ = true;
+      return {{Action::Kind::RunCalibration, "queued finish"}};
     case K::CalibrationDone:
       solving_ = false;
       calibrating_ = false;

@@ -82,6 +82,9 @@ class StateMachine {
   int queuedRequests() const { return queuedRequests_; }
   bool capturing() const { return capturing_; }
   bool calibrating() const { return calibrating_; }
+  bool solving() const { return solving_; }
+  // A finish asked for while a calibration shot was under way: solved when the shot is done.
+  bool finishQueued() const { return finishQueued_; }
   int queueLimit() const { return queueLimit_; }
 
  private:
@@ -92,9 +95,10 @@ class StateMachine {
 
   int queueLimit_;
   bool started_ = false;
-  bool capturing_ = false;    // a capture (or calibration shot) is under way
-  bool calibrating_ = false;  // calibration mode
-  bool solving_ = false;      // the calibration is being computed
+  bool capturing_ = false;     // a capture (or calibration shot) is under way
+  bool calibrating_ = false;   // calibration mode
+  bool solving_ = false;       // the calibration is being computed
+  bool finishQueued_ = false;  // solve as soon as the calibration shot under way is done
   int pendingJobs_ = 0;
   int queuedRequests_ = 0;
   Fault fault_ = Fault::None;

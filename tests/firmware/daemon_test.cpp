@@ -377,4 +377,53 @@ TEST(Rigd, CalibrationModeKeepsShotsAndRefusesAFailedSolve) {
   }
 }
 
+// The long press that finishes calibration comes while the shot before it is still waiting for
+// frames (a gap in both recordings): it is kept and the solve runs after the shot, instead of
+// being refused and leaving the rig in calibration mode.
+TEST(Rigd, AFinishDuringACalibrationShotSolvesAfterIt) {
+  TempDir dir("calib-queued");
+  RecordingSpec spec;
+  spec.frames = 120;  // 15 fps: 8 s
+  rig::testing::writeRecording(dir / "rec", spec);
+  auto config = rig::testing::testConfig(dir.path());
+  config.calibration = dir / "rig.yaml";
+  ReplayRigOptions ro;
+  ro.speed = 2;
+  // No frames from 3.53 s to 6.33 s: the shot asked for at 3.5 s is taken at 6.4 s.
+  for (uint64_t k = 53; k <= 95; ++k) {
+    ro.topFaults.dropSequences.insert(k);
+    ro.bottomFaults.dropSequences.insert(k);
+  }
+  const int64_t t0 = 5000000000;
+  rig::drivers::ButtonScript script;
+  script
+      .press(t0 + 700000000, 2000000000)      // long: enter calibration mode
+      .press(t0 + 3500000000LL, 100000000)    // short: one checkerboard pair
+      .press(t0 + 3700000000LL, 2000000000);  // long at 5.2 s, while the shot waits: solve
+  ro.script = script;
+  ReplayRig rig(dir / "rec", ro);
+  LogCapture log;
+  Daemon* d = nullptr;
+  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
+  EXPECT_TRUE(log.contains("finish kept: solving once the shot under way is done"));
+  EXPECT_FALSE(log.contains("request refused"));
+  EXPECT_TRUE(log.contains("shot 1: board missing in both cameras"));
+  EXPECT_TRUE(log.contains("calibrating -> error on calibration-failed: calibration refused"));
+  EXPECT_EQ(d->status()["fault"], "calibration-failed");
+  EXPECT_FALSE(std::filesystem::exists(config.calibration));
+  // The solve saw the shot: it ran after it, not before.
+  size_t shotLine = 0, solveLine = 0;
+  for (size_t i = 0; i < log.lines().size(); ++i) {
+    if (log.lines()[i].find("shot 1:") != std::string::npos) shotLine = i + 1;
+    if (log.lines()[i].find("calibration-failed") != std::string::npos && !solveLine) {
+      solveLine = i + 1;
+    }
+  }
+  EXPECT_GT(shotLine, 0u);
+  EXPECT_GT(solveLine, shotLine);
+  if (HasFailure()) {
+    for (const auto& line : log.lines()) std::cerr << line << "\n";
+  }
+}
+
 }  // namespace

@@ -122,8 +122,7 @@ TEST(RigdStateMachine, CalibrationMode) {
   const auto shot = send(m, K::Click);
   ASSERT_EQ(shot.size(), 1u);
   EXPECT_EQ(shot[0].kind, Action::Kind::StartCalibrationShot);
-  EXPECT_EQ(send(m, K::Click)[0].kind, Action::Kind::Refuse);      // one shot at a time
-  EXPECT_EQ(send(m, K::LongPress)[0].kind, Action::Kind::Refuse);  // not while shooting
+  EXPECT_EQ(send(m, K::Click)[0].kind, Action::Kind::Refuse);  // one shot at a time
   send(m, K::CalibrationShotDone);
   EXPECT_EQ(m.state(), State::Calibrating);
   EXPECT_EQ(send(m, K::LongPress)[0].kind, Action::Kind::RunCalibration);
@@ -139,6 +138,35 @@ TEST(RigdStateMachine, CalibrationMode) {
   EXPECT_EQ(send(m, K::CalibrateFinish)[0].kind, Action::Kind::RunCalibration);
   send(m, K::CalibrationDone);
   EXPECT_EQ(m.state(), State::Idle);
+}
+
+// A finish that comes while a shot is under way is kept and solved after it, not refused (a
+// refused long press left the rig in calibration mode with the user believing it was solving).
+TEST(RigdStateMachine, FinishDuringAShotSolvesAfterIt) {
+  for (const auto shotEnd : {K::CalibrationShotDone, K::CalibrationShotFailed}) {
+    StateMachine m = started();
+    send(m, K::LongPress);
+    ASSERT_EQ(send(m, K::Click)[0].kind, Action::Kind::StartCalibrationShot);
+    EXPECT_TRUE(send(m, K::LongPress).empty());
+    EXPECT_TRUE(m.finishQueued());
+    EXPECT_EQ(m.state(), State::Calibrating);
+    // Only one finish is kept; a shot or another finish meanwhile is refused.
+    EXPECT_EQ(send(m, K::CalibrateFinish)[0].kind, Action::Kind::Refuse);
+    EXPECT_EQ(send(m, K::Click)[0].kind, Action::Kind::Refuse);
+    const auto after = send(m, shotEnd);
+    ASSERT_EQ(after.size(), 1u);
+    EXPECT_EQ(after[0].kind, Action::Kind::RunCalibration);
+    EXPECT_FALSE(m.finishQueued());
+    EXPECT_EQ(send(m, K::Click)[0].kind, Action::Kind::Refuse);  // solving
+    send(m, K::CalibrationDone);
+    EXPECT_EQ(m.state(), State::Idle);
+  }
+  // Without a queued finish the end of a shot starts nothing.
+  StateMachine m = started();
+  send(m, K::CalibrateRequest);
+  send(m, K::Click);
+  EXPECT_TRUE(send(m, K::CalibrationShotDone).empty());
+  EXPECT_EQ(m.state(), State::Calibrating);
 }
 
 TEST(RigdStateMachine, ResumedJobsProcess) {
