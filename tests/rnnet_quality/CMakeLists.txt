@@ -13,7 +13,7 @@ rig_add_test(rnnet_shipped_quality_tests
 target_compile_definitions(rnnet_shipped_quality_tests PRIVATE
   RIG_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 
-# The training data's augmentations (tools/rnnet/test_dataset.py) and checkpoint averaging, label "training": only where
+# The training data's augmentations (tools/rnnet/test_dataset.py), checkpoint averaging and model import, label "training": only where
 # Python with torch is installed (the training tools' own dependency, not the firmware's).
 find_program(RIG_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(RIG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
@@ -26,5 +26,8 @@ if(RIG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
     add_test(NAME RnnetTraining.AverageCheckpoints
       COMMAND ${RIG_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/rnnet/test_average_checkpoints.py)
     set_tests_properties(RnnetTraining.AverageCheckpoints PROPERTIES LABELS training)
+    add_test(NAME RnnetTraining.ImportModel
+      COMMAND ${RIG_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/rnnet/test_import_model.py)
+    set_tests_properties(RnnetTraining.ImportModel PROPERTIES LABELS training)
   endif()
 endif()

@@ -23,7 +23,8 @@ def write_model(path, graph, blob):
 
 
 def read_model(path):
-    data = open(path, "rb").read()
+    with open(path, "rb") as f:
+        data = f.read()
     if data[:8] != MAGIC:
         raise ValueError(f"{path}: not an RN-Net model file")
     version, crc, length = struct.unpack("<IIQ", data[8:24])
