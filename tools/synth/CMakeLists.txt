@@ -8,7 +8,9 @@ add_library(rig_synth
   noise.cpp
   primitive.cpp
   renderer.cpp
-  room_generator.cpp
+  room_builder.cpp
+  living_room.cpp
+  classroom.cpp
   room_style.cpp
   scene.cpp
   specular_finish.cpp
