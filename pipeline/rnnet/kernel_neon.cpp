@@ -3,6 +3,7 @@
 #include <arm_neon.h>
 
 #include "pipeline/rnnet/int8_kernel.h"
+#include "pipeline/rnnet/neon_requantize.h"
 
 namespace rig::rnnet {
 
@@ -65,7 +66,7 @@ void gemmNeon(const uint8_t* a, int rows, const PackedWeights& w, int32_t* acc) 
 
 const Int8Kernel* neonKernel() {
   static const Int8Kernel kernel = {
-      "neon", kAlign, packNeon, gemmNeon, nullptr, requantizeReference, addReference};
+      "neon", kAlign, packNeon, gemmNeon, nullptr, requantizeNeon, addReference};
   return &kernel;
 }
 

@@ -5,6 +5,7 @@
 #include <arm_neon.h>
 
 #include "pipeline/rnnet/int8_kernel.h"
+#include "pipeline/rnnet/neon_requantize.h"
 
 namespace rig::rnnet {
 
@@ -62,7 +63,7 @@ void gemmNeonDot(const uint8_t* a, int rows, const PackedWeights& w, int32_t* ac
 
 const Int8Kernel* neonDotKernel() {
   static const Int8Kernel kernel = {
-      "neondot", kAlign, packNeonDot, gemmNeonDot, nullptr, requantizeReference, addReference};
+      "neondot", kAlign, packNeonDot, gemmNeonDot, nullptr, requantizeNeon, addReference};
   return &kernel;
 }
 

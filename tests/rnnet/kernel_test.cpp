@@ -142,6 +142,39 @@ TEST(RnnetKernels, VectorRequantizationIsBitExact) {
   }
 }
 
+// The corners of the rounding: saturation of the left shift and of the doubling high multiply
+// (INT32_MIN), exact ties of the right shift on both signs, zero multipliers, every shift.
+TEST(RnnetKernels, VectorRequantizationIsBitExactAtTheExtremes) {
+  const int32_t lowest = std::numeric_limits<int32_t>::min();
+  const int32_t highest = std::numeric_limits<int32_t>::max();
+  std::vector<int32_t> values = {lowest, lowest + 1, -1, 0, 1, highest - 1, highest};
+  for (int e = 1; e <= 31; ++e) {
+    const int32_t tie = static_cast<int32_t>(int64_t{1} << (e - 1));
+    for (int32_t v : {tie, -tie, 3 * tie, -3 * tie}) values.push_back(v);
+  }
+  std::vector<int32_t> bias(16, 0), multiplier, shift;
+  for (int c = 0; c < 16; ++c) {
+    // Shifts from -31 (tiny scales) to +30 (left shifts that saturate), and a zero multiplier.
+    const int s = c == 15 ? 0 : -31 + c * 4;
+    multiplier.push_back(c == 15 ? 0 : (c % 2 ? lowest + 1 : (1 << 30) + c * 12345));
+    shift.push_back(std::min(s, 30));
+  }
+  multiplier[3] = highest;
+  for (int32_t lo : {0, 128}) {
+    const RequantTable table = makeRequantTable(bias, multiplier, shift, 128, lo);
+    // Every value in every lane.
+    std::vector<int32_t> acc;
+    for (int32_t v : values)
+      for (int c = 0; c < 16; ++c) acc.push_back(v);
+    std::vector<uint8_t> expected(acc.size()), got(acc.size());
+    requantizeReference(acc.data(), acc.size(), table, expected.data());
+    for (const Int8Kernel* kernel : availableKernels()) {
+      kernel->requantize(acc.data(), acc.size(), table, got.data());
+      EXPECT_EQ(got, expected) << kernel->name << " lo " << lo;
+    }
+  }
+}
+
 TEST(RnnetKernels, VectorAddIsBitExact) {
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> scale(0.001, 0.2);
