@@ -5,6 +5,7 @@ add_library(rig_core
   depth_normals.cpp
   color.cpp
   equirect.cpp
+  helper_threads.cpp
   image_io.cpp
   normal_codec.cpp
   ply.cpp
@@ -15,3 +16,4 @@ add_library(rig_core
 target_link_libraries(rig_core PUBLIC
   opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen OpenEXR::OpenEXR PkgConfig::LIBCRYPTO)
 target_include_directories(rig_core PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(rig_core PUBLIC Threads::Threads)

@@ -1,13 +1,13 @@
-// A minimal parallel-for over std::thread for image passes whose results must not depend on the
-// split.
+// A minimal parallel-for over the process-wide helper threads (helper_threads.h) for image passes
+// whose results must not depend on the split.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <exception>
 #include <mutex>
-#include <thread>
-#include <vector>
+
+#include "pipeline/core/helper_threads.h"
 
 namespace rig {
 
@@ -31,12 +31,8 @@ void parallelRanges(int count, int threads, int chunk, const Body& body) {
     }
   };
   const int chunks = (count + chunk - 1) / chunk;
-  const int extra = std::max(0, std::min(threads, chunks) - 1);
-  std::vector<std::thread> pool;
-  pool.reserve(extra);
-  for (int t = 0; t < extra; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& thread : pool) thread.join();
+  const int helpers = std::max(0, std::min(threads, chunks) - 1);
+  detail::runWithHelpers(helpers, worker);
   if (failure) std::rethrow_exception(failure);
 }
 
