@@ -5,10 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <malloc.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <fstream>
 #include <iostream>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -43,20 +48,26 @@ TEST(ParallelRanges, EveryIndexOnceForAnySplit) {
 }
 
 TEST(ParallelRanges, ManyCallsStartNoNewThreads) {
-  const cv::Mat image(64, 64, CV_8UC3, cv::Scalar(10, 20, 30));
+  // Kernel thread ids (Linux hands them out in increasing order, so a new thread has a new id):
+  // 200 calls must run on the caller and the same few helpers, not on 200 fresh threads.
+  std::mutex mutex;
+  std::set<long> ids;
   auto body = [&](int, int) {
-    cv::Mat small;
-    cv::resize(image, small, cv::Size(32, 32));
+    std::this_thread::sleep_for(std::chrono::microseconds(200));  // let helpers take chunks
+    std::lock_guard<std::mutex> lock(mutex);
+    ids.insert(static_cast<long>(::syscall(SYS_gettid)));
   };
-  rig::parallelRanges(8, 3, 1, body);  // warm-up: the pool grows to 2 helpers
+  rig::parallelRanges(8, 3, 1, body);  // the pool grows to 2 helpers
   const int before = osThreads();
   const int helpers = rig::detail::helperThreadCount();
   for (int i = 0; i < 200; ++i) rig::parallelRanges(8, 3, 1, body);
   EXPECT_EQ(rig::detail::helperThreadCount(), helpers);
+  EXPECT_GE(helpers, 2);
+  EXPECT_LE(ids.size(), static_cast<size_t>(rig::detail::helperThreadCount() + 1));
+  EXPECT_GE(ids.size(), 2u);  // the helpers did take part
   if (before > 0) {
     EXPECT_EQ(osThreads(), before);
   }
-  EXPECT_GE(helpers, 2);
 }
 
 // What the threads were replaced for: OpenCV calls on a fresh thread each time left memory
