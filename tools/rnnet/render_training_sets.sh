@@ -1,0 +1,54 @@
+#!/bin/bash
+# Renders every room set behind the shipped RN-Net (docs/rnnet-training.md, steps 1-3g) and the
+# held-out sets its candidates were scored on, into ROOT, with render_dataset.sh (which skips
+# finished rooms, so an interrupted run resumes). Why one script: the rooms are not kept in the
+# repository and a new machine starts without them (session 9), so fine-tuning from the shipped
+# model (tools/rnnet/import_model.py) first needs them all again, with the same seeds.
+# usage: render_training_sets.sh RIG ROOT [--list] [SET...]   (default: every set, in this order)
+#   --list   print the sets and their render_dataset.sh arguments, render nothing
+# Render times per room at 512x1024 measured here in session 9 (2 cores, while other work ran):
+# classic specular 11 s, noir 17 s, classroom 33 s, plus about 1 s of stereo depth; 256x512 takes
+# about a quarter. All of it (about 1550 training rooms, 112 held-out ones): 2-3 hours.
+set -euo pipefail
+rig=${1:?rig binary}; root=${2:?output root}; shift 2
+here=$(cd "$(dirname "$0")" && pwd)
+list=0
+if [[ "${1:-}" == --list ]]; then list=1; shift; fi
+# name first last size stereo|mono style matte|specular
+sets=(
+  "synth-train 1000 1106 256x512 mono classic matte"
+  "stereo-train 1000 1064 256x512 stereo classic matte"
+  "stereo-train 1200 1499 256x512 stereo classic specular"
+  "dark-train 20000 20239 256x512 stereo dark matte"
+  "dark-train2 20240 20333 256x512 stereo dark matte"
+  "dark-train2 20600 20899 256x512 stereo dark specular"
+  "noir-train-v2 40100 40399 256x512 stereo noir specular"
+  "classroom-train 50000 50149 256x512 stereo classroom specular"
+  "heldout-classic-512 9000 9019 512x1024 stereo classic matte"
+  "heldout-dark-512 29000 29019 512x1024 stereo dark matte"
+  "heldout-spec-classic-512 9100 9119 512x1024 stereo classic specular"
+  "heldout-spec-dark-512 29100 29119 512x1024 stereo dark specular"
+  "noir-heldout-512-v2 49000 49019 512x1024 stereo noir specular"
+  "classroom-heldout-512 59000 59011 512x1024 stereo classroom specular"
+)
+known=" $(for s in "${sets[@]}"; do echo -n "${s%% *} "; done)"
+for want in "$@"; do
+  [[ "$known" == *" $want "* ]] || { echo "render_training_sets: no set '$want' (sets:$known)" >&2; exit 2; }
+done
+for s in "${sets[@]}"; do
+  read -r name first last size stereo style finish <<<"$s"
+  if [[ $# -gt 0 && " $* " != *" $name "* ]]; then continue; fi
+  if [[ $list == 1 ]]; then
+    echo "$name: render_dataset.sh RIG $root/$name $first $last $size 2 $stereo $style $finish"
+    continue
+  fi
+  echo "render_training_sets: $name seeds $first-$last ($size, $stereo, $style, $finish)" >&2
+  "$here/render_dataset.sh" "$rig" "$root/$name" "$first" "$last" "$size" 2 "$stereo" "$style" "$finish"
+done
+[[ $list == 1 ]] && exit 0
+# The int8 calibration folder of step 5: links to 8 classic and 8 dark training rooms.
+if [[ -d "$root/synth-train" && -d "$root/dark-train" ]]; then
+  mkdir -p "$root/calib-mixed"
+  for seed in $(seq 1000 1007); do ln -sfn "../synth-train/seed0$seed" "$root/calib-mixed/seed0$seed"; done
+  for seed in $(seq 20000 20007); do ln -sfn "../dark-train/seed$seed" "$root/calib-mixed/seed$seed"; done
+fi
