@@ -426,4 +426,74 @@ TEST(Rigd, AFinishDuringACalibrationShotSolvesAfterIt) {
   }
 }
 
+// The same over rigctl: `calibrate --finish` sent while the shot waits for frames is answered
+// when the solve is done (here: refused, the noise images hold no board), after the shot's own
+// answer.
+TEST(Rigd, RigctlFinishDuringAShotIsAnsweredAfterTheSolve) {
+  TempDir dir("rigctl-calib");
+  RecordingSpec spec;
+  spec.frames = 180;  // 12 s at 15 fps
+  rig::testing::writeRecording(dir / "rec", spec);
+  auto config = rig::testing::testConfig(dir.path());
+  config.calibration = dir / "rig.yaml";
+  ReplayRigOptions ro;
+  // No frames from 3 s to 5.2 s of the recording (the replay clock runs from the rig's
+  // construction at real speed): a shot asked for at 3.3 s waits 2 s for its pair (within the
+  // capture's 3 s frame timeout).
+  for (uint64_t k = 45; k <= 78; ++k) {
+    ro.topFaults.dropSequences.insert(k);
+    ro.bottomFaults.dropSequences.insert(k);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  ReplayRig rig(dir / "rec", ro);
+  LogCapture log;
+  Daemon daemon(config, rig.hardware(), {});
+  std::thread loop([&] { daemon.run(); });
+  const std::string socket = config.socket;
+  auto request = [&](const nlohmann::json& r, int timeoutMs = 2000) {
+    return rig::daemon::controlRequest(socket, r, timeoutMs);
+  };
+  nlohmann::json status;
+  for (int i = 0; i < 100; ++i) {
+    try {
+      status = request({{"command", "status"}});
+      if (status["state"] == "idle") break;
+    } catch (const std::exception&) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(status["state"], "idle") << status.dump();
+  ASSERT_TRUE(request({{"command", "calibrate"}})["ok"].get<bool>());
+  if (std::chrono::steady_clock::now() - start > std::chrono::milliseconds(3000)) {
+    daemon.requestStop();
+    loop.join();
+    GTEST_SKIP() << "rigd took longer than the recording's first 3 s to start";
+  }
+  std::this_thread::sleep_until(start + std::chrono::milliseconds(3300));
+  nlohmann::json shot, finish;
+  std::thread shooter([&] { shot = request({{"command", "capture"}}, 20000); });
+  for (int i = 0; i < 40 && !request({{"command", "status"}})["capturing"].get<bool>(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  ASSERT_TRUE(request({{"command", "status"}})["capturing"].get<bool>());
+  std::thread finisher([&] {
+    finish = request({{"command", "calibrate"}, {"finish", true}}, 30000);
+  });
+  shooter.join();
+  finisher.join();
+  daemon.requestStop();
+  loop.join();
+  EXPECT_TRUE(shot["ok"].get<bool>()) << shot.dump();
+  EXPECT_EQ(shot["shot"], 1);
+  EXPECT_FALSE(finish["ok"].get<bool>()) << finish.dump();
+  EXPECT_NE(finish.value("error", std::string()).find("calibration refused"), std::string::npos)
+      << finish.dump();
+  EXPECT_TRUE(log.contains("finish kept: solving once the shot under way is done"));
+  EXPECT_FALSE(log.contains("request refused"));
+  EXPECT_FALSE(std::filesystem::exists(config.calibration));
+  if (HasFailure()) {
+    for (const auto& line : log.lines()) std::cerr << line << "\n";
+  }
+}
+
 }  // namespace
