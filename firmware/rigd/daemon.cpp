@@ -26,8 +26,8 @@
 #include "firmware/rigd/loop_queue.h"
 #include "firmware/rigd/pair_capture.h"
 #include "firmware/rigd/systemd_notify.h"
-#include "firmware/rigd/task_worker.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/task_threads.h"
 
 namespace rig::daemon {
 namespace {
@@ -152,7 +152,7 @@ struct Daemon::Impl {
   ControlServer control;
   CalibrationSession calibration;
   SystemdNotifier notifier;
-  TaskWorker captureWorker;
+  TaskThreads captureWorker;  // one thread: blocking capture work never runs on the loop
   std::thread buttonThread;
   std::atomic<bool> stopping{false};
   std::atomic<int64_t> buttonHeartbeatNs{0};
@@ -202,7 +202,7 @@ void Daemon::Impl::startUp() {
   if (!bottomUp) warn("camera", error + " (waiting for it)");
   maxSkewNs = config.maxSkewMs ? static_cast<int64_t>(*config.maxSkewMs * 1e6)
                                : defaultMaxSkewNs(topStream.mode());
-  captureWorker.start();
+  captureWorker.grow(1);
   if (hw.button) {
     if (int e = hw.button->open()) {
       warn("button", drivers::errorText("cannot open the button (rigctl still works)", e));

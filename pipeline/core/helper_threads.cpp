@@ -2,63 +2,27 @@
 
 #include <algorithm>
 #include <condition_variable>
-#include <deque>
 #include <memory>
 #include <mutex>
-#include <thread>
-#include <vector>
+
+#include "pipeline/core/task_threads.h"
 
 namespace rig::detail {
 namespace {
 
 constexpr int kMaxHelpers = 64;
 
+// The pool behind runWithHelpers: each helper call posts one task per helper it wants.
 class HelperPool {
  public:
-  ~HelperPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    for (auto& thread : threads_) thread.join();
-  }
-
   void post(int helpers, const std::function<void()>& task) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const size_t wanted = static_cast<size_t>(std::min(helpers, kMaxHelpers));
-      while (threads_.size() < wanted) threads_.emplace_back([this] { loop(); });
-      for (int i = 0; i < helpers; ++i) tasks_.push_back(task);
-    }
-    wake_.notify_all();
+    threads_.grow(static_cast<size_t>(std::min(helpers, kMaxHelpers)));
+    for (int i = 0; i < helpers; ++i) threads_.submit(task);
   }
-
-  int threads() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return static_cast<int>(threads_.size());
-  }
+  int threads() { return static_cast<int>(threads_.threadCount()); }
 
  private:
-  void loop() {
-    for (;;) {
-      std::function<void()> task;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [this] { return stop_ || !tasks_.empty(); });
-        if (stop_) return;
-        task = std::move(tasks_.front());
-        tasks_.pop_front();
-      }
-      task();
-    }
-  }
-
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::deque<std::function<void()>> tasks_;
-  std::vector<std::thread> threads_;
-  bool stop_ = false;
+  TaskThreads threads_;
 };
 
 HelperPool& pool() {
