@@ -77,10 +77,7 @@ void RoomBuilder::addFurniture() {
 void RoomBuilder::addBed() {
   const double w = uniform(rng_, 1.0, 1.8), d = 2.05;
   Placement at;
-  int wall;
-  double centre;
-  if (!findWallSlot(w, d, at, wall, centre)) return;
-  claim(wall, centre, w, footprint(at, -w / 2, w / 2, 0, d));
+  if (!placeAgainstWall(w, d, at)) return;
   beginObject("bed", at, Vector3d(w, 1.0, d), Vector3d(0, -0.5, d / 2));
   const int frameM = material(randomWoodMaterial(rng_));
   const int sheetM = material(plainMaterial("sheet", Vector3d::Constant(uniform(rng_, 0.6, 0.85))));
@@ -104,10 +101,7 @@ void RoomBuilder::addBed() {
 void RoomBuilder::addSofa() {
   const double w = uniform(rng_, 1.5, 2.4), d = uniform(rng_, 0.8, 0.95);
   Placement at;
-  int wall;
-  double centre;
-  if (!findWallSlot(w, d, at, wall, centre)) return;
-  claim(wall, centre, w, footprint(at, -w / 2, w / 2, 0, d));
+  if (!placeAgainstWall(w, d, at)) return;
   beginObject("sofa", at, Vector3d(w, 0.85, d), Vector3d(0, -0.425, d / 2));
   const int fabricM = material(randomFabricMaterial(rng_));
   const int cushionM = uniform(rng_) < 0.5 ? fabricM : material(randomFabricMaterial(rng_));
@@ -134,10 +128,7 @@ void RoomBuilder::addShelf() {
   const double w = uniform(rng_, 0.6, 1.2), d = uniform(rng_, 0.28, 0.4);
   const double h = uniform(rng_, 1.4, 2.1);
   Placement at;
-  int wall;
-  double centre;
-  if (!findWallSlot(w, d, at, wall, centre)) return;
-  claim(wall, centre, w, footprint(at, -w / 2, w / 2, 0, d));
+  if (!placeAgainstWall(w, d, at)) return;
   beginObject("bookshelf", at, Vector3d(w, h, d), Vector3d(0, -h / 2, d / 2));
   const int woodM =
       material(uniform(rng_) < 0.7 ? randomWoodMaterial(rng_) : randomPaintedMaterial(rng_));
@@ -181,10 +172,7 @@ void RoomBuilder::addTable(bool freeStanding) {
     if (!findFloorSpot(w / 2, d / 2, at, uniform(rng_) < 0.3)) return;
     z0 = -d / 2;
   } else {
-    int wall;
-    double centre;
-    if (!findWallSlot(w, d, at, wall, centre)) return;
-    claim(wall, centre, w, footprint(at, -w / 2, w / 2, 0, d));
+    if (!placeAgainstWall(w, d, at)) return;
   }
   beginObject(freeStanding ? "table" : "desk", at, Vector3d(w, h, d),
               Vector3d(0, -h / 2, z0 + d / 2));
@@ -246,10 +234,7 @@ void RoomBuilder::addCabinet() {
   const double w = uniform(rng_, 0.6, 1.4), d = uniform(rng_, 0.4, 0.55);
   const double h = uniform(rng_, 0.7, 1.1);
   Placement at;
-  int wall;
-  double centre;
-  if (!findWallSlot(w, d, at, wall, centre)) return;
-  claim(wall, centre, w, footprint(at, -w / 2, w / 2, 0, d));
+  if (!placeAgainstWall(w, d, at)) return;
   beginObject("cabinet", at, Vector3d(w, h, d), Vector3d(0, -h / 2, d / 2));
   const int bodyM =
       material(uniform(rng_) < 0.5 ? randomWoodMaterial(rng_) : randomPaintedMaterial(rng_));
@@ -275,10 +260,7 @@ void RoomBuilder::addWardrobe() {
   const double w = uniform(rng_, 0.8, 2.4), d = uniform(rng_, 0.5, 0.62);
   const double h = uniform(rng_) < 0.5 ? roomHeight - 0.004 : uniform(rng_, 1.9, roomHeight - 0.1);
   Placement at;
-  int wall;
-  double centre;
-  if (!findWallSlot(w, d, at, wall, centre)) return;
-  claim(wall, centre, w, footprint(at, -w / 2, w / 2, 0, d));
+  if (!placeAgainstWall(w, d, at)) return;
   beginObject("wardrobe", at, Vector3d(w, h, d), Vector3d(0, -h / 2, d / 2));
   const int bodyM = material(randomPaintedMaterial(rng_));
   const int frontM = uniform(rng_) < 0.7 ? bodyM : material(randomPaintedMaterial(rng_));

@@ -117,6 +117,14 @@ void RoomBuilder::claim(int wall, double centre, double width, const Footprint& 
   occupied_.push_back(f);
 }
 
+bool RoomBuilder::placeAgainstWall(double width, double depth, Placement& at) {
+  int wall;
+  double centre;
+  if (!findWallSlot(width, depth, at, wall, centre)) return false;
+  claim(wall, centre, width, footprint(at, -width / 2, width / 2, 0, depth));
+  return true;
+}
+
 bool RoomBuilder::findFloorSpot(double halfX, double halfZ, Placement& at, bool anyYaw) {
   const Room& room = scene_.room;
   for (int attempt = 0; attempt < 60; ++attempt) {

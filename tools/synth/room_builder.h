@@ -81,6 +81,9 @@ class RoomBuilder {
   bool findWallSlot(double width, double depth, Placement& at, int& wallIndex, double& centre,
                     bool needFloor = true);
   void claim(int wall, double centre, double width, const Footprint& f);
+  // A free wall slot for a piece `width` wide and `depth` deep, taken (the wall interval and the
+  // floor in front of it); false when there is none.
+  bool placeAgainstWall(double width, double depth, Placement& at);
   bool findFloorSpot(double halfX, double halfZ, Placement& at, bool anyYaw);
   // --- the shell ---------------------------------------------------------------------------
   // A box or L room of 3-8 m, or (`classroom`) a box room of 6-10 by 6-9 m, up to 3.6 m high.
