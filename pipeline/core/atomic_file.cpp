@@ -35,6 +35,42 @@ void writeAtomically(const std::string& path,
   }
 }
 
+void writeFolderAtomically(const std::string& dir,
+                           const std::function<void(const std::string&)>& write) {
+  namespace fs = std::filesystem;
+  fs::path target = fs::path(dir).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  if (target.empty()) throw Error("the output folder name is empty");
+  const fs::path partial = target.string() + ".partial";
+  std::error_code ec;
+  if (fs::exists(target, ec) && !fs::is_directory(target, ec)) {
+    throw Error(target.string() + ": exists and is not a folder");
+  }
+  fs::remove_all(partial, ec);
+  ec.clear();
+  if (!fs::create_directories(partial, ec) || ec) {
+    throw Error(partial.string() + ": cannot create the output folder (" +
+                (ec ? ec.message() : std::string("it already exists")) + ")");
+  }
+  try {
+    write(partial.string());
+    if (!fs::exists(target, ec)) {
+      fs::rename(partial, target);
+      return;
+    }
+    for (const auto& entry : fs::directory_iterator(partial)) {
+      fs::rename(entry.path(), target / entry.path().filename());
+    }
+    fs::remove(partial);
+  } catch (const fs::filesystem_error& e) {
+    fs::remove_all(partial, ec);
+    throw Error(target.string() + ": cannot write the results (" + e.code().message() + ")");
+  } catch (...) {
+    fs::remove_all(partial, ec);
+    throw;
+  }
+}
+
 void requireReadableFile(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;

@@ -68,6 +68,27 @@ TEST_F(RnnetCli, WritesFourOutputsWithTheShippedModel) {
     }
 }
 
+// The folder appears whole: nothing is left under its name or as .partial when it cannot be
+// written (a file in the way), and an existing folder keeps its other files.
+TEST_F(RnnetCli, OutputFolderIsWrittenWholeOrNotAtAll) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  std::ofstream(in("blocked")) << "a file where the folder should go";
+  const RigRun blocked = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
+                                " --threads 1 --out " + in("blocked"));
+  EXPECT_EQ(blocked.exitCode, 1);
+  EXPECT_EQ(rig::testing::lineCount(blocked.output), 1u) << blocked.output;
+  EXPECT_NE(blocked.output.find("blocked"), std::string::npos) << blocked.output;
+  EXPECT_FALSE(fs::exists(in("blocked.partial")));
+  fs::create_directories(in("kept"));
+  std::ofstream(in("kept/notes.txt")) << "mine";
+  const RigRun kept = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
+                             " --threads 1 --out " + in("kept"));
+  ASSERT_EQ(kept.exitCode, 0) << kept.output;
+  EXPECT_TRUE(fs::exists(in("kept/notes.txt")));
+  EXPECT_TRUE(fs::exists(in("kept/normal.exr")));
+  EXPECT_FALSE(fs::exists(in("kept.partial")));
+}
+
 TEST_F(RnnetCli, MissingModelIsOneErrorLine) {
   const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
                             " --model " + in("none.rnm") + " --out " + in("out"));

@@ -26,7 +26,10 @@ constexpr const char* kSummary =
 
 int runCapture(int argc, char** argv) {
   rig::cli::Options options("capture", kSummary);
-  options.required("out", "DIR", "folder for top.png, bottom.png, capture.json")
+  options
+      .required("out", "DIR",
+                "folder for top.png, bottom.png, capture.json (written as DIR.partial, then moved "
+                "into place)")
       .value("replay", "REC", "take the pair from this recording")
       .value("top", "CAM",
              "live top camera: /dev/videoN, v4l2:serial=S, v4l2:bus=B, gear360[:serial=S|:port=P]")
@@ -122,32 +125,31 @@ int runCapture(int argc, char** argv) {
   const auto& bottom = logs[1].frames[chosen->bottom];
 
   const std::string out = options.text("out");
-  std::error_code error;
-  std::filesystem::create_directories(out, error);
-  if (error) throw rig::Error(out + ": cannot create folder: " + error.message());
-  rig::writePng(out + "/top.png", top.image);
-  rig::writePng(out + "/bottom.png", bottom.image);
-  nlohmann::json capture;
-  capture["skew_ms"] = chosen->skewNs / 1e6;
-  capture["max_skew_ms"] = maxSkewMs;
-  const rig::drivers::Frame* frames2[2] = {&top, &bottom};
-  const char* roles[2] = {"top", "bottom"};
-  for (int i = 0; i < 2; ++i) {
-    rig::drivers::CameraControls controls;
-    cameras[i]->getControls(controls);
-    nlohmann::json c = {{"identity", rig::drivers::cameraIdentityJson(cameras[i]->identity())},
-                        {"sequence", frames2[i]->sequence},
-                        {"monotonic_ns", frames2[i]->monotonicNs},
-                        {"file", std::string(roles[i]) + ".png"}};
-    if (frames2[i]->deviceTimestampNs) c["device_ns"] = *frames2[i]->deviceTimestampNs;
-    if (controls.exposureTime100us) c["exposure_time_100us"] = *controls.exposureTime100us;
-    if (controls.gain) c["gain"] = *controls.gain;
-    capture[roles[i]] = c;
-  }
-  rig::writeAtomically(out + "/capture.json", [&](const std::string& path) {
-    std::ofstream file(path);
-    file << capture.dump(1) << "\n";
-    if (!file) throw rig::Error(path + ": cannot write");
+  rig::writeFolderAtomically(out, [&](const std::string& partial) {
+    rig::writePng(partial + "/top.png", top.image);
+    rig::writePng(partial + "/bottom.png", bottom.image);
+    nlohmann::json capture;
+    capture["skew_ms"] = chosen->skewNs / 1e6;
+    capture["max_skew_ms"] = maxSkewMs;
+    const rig::drivers::Frame* frames2[2] = {&top, &bottom};
+    const char* roles[2] = {"top", "bottom"};
+    for (int i = 0; i < 2; ++i) {
+      rig::drivers::CameraControls controls;
+      cameras[i]->getControls(controls);
+      nlohmann::json c = {{"identity", rig::drivers::cameraIdentityJson(cameras[i]->identity())},
+                          {"sequence", frames2[i]->sequence},
+                          {"monotonic_ns", frames2[i]->monotonicNs},
+                          {"file", std::string(roles[i]) + ".png"}};
+      if (frames2[i]->deviceTimestampNs) c["device_ns"] = *frames2[i]->deviceTimestampNs;
+      if (controls.exposureTime100us) c["exposure_time_100us"] = *controls.exposureTime100us;
+      if (controls.gain) c["gain"] = *controls.gain;
+      capture[roles[i]] = c;
+    }
+    rig::writeAtomically(partial + "/capture.json", [&](const std::string& path) {
+      std::ofstream file(path);
+      file << capture.dump(1) << "\n";
+      if (!file) throw rig::Error(path + ": cannot write");
+    });
   });
   std::cout << "captured top #" << top.sequence << " and bottom #" << bottom.sequence << " (skew "
             << chosen->skewNs / 1e6 << " ms) to " << out << "\n";

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <string>
 
+#include "pipeline/core/atomic_file.h"
 #include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
@@ -35,7 +36,7 @@ int runDepth(int argc, char** argv) {
              "(holes stay 0)",
              "sgm")
       .value("min-depth", "METRES", "nearest depth the disparity search reaches", "0.5")
-      .required("out", "DIR", "output directory (created if missing)");
+      .required("out", "DIR", "output folder (written as DIR.partial, then moved into place)");
   if (!options.parse(argc, argv)) return 0;
 
   rig::depth::DepthOptions depthOptions;
@@ -49,19 +50,17 @@ int runDepth(int argc, char** argv) {
   const rig::depth::DepthResult result =
       rig::depth::estimateDepth(top, bottom, baseline, depthOptions);
 
-  const std::filesystem::path dir = options.text("out");
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error || !std::filesystem::is_directory(dir)) {
-    throw rig::Error(dir.string() + ": cannot create the output directory");
-  }
-  rig::writeExr((dir / "depth.exr").string(), result.depth);
-  rig::writePng((dir / "depth.png").string(), rig::depth::depthPreview(result.depth));
-  rig::writeExr((dir / "confidence.exr").string(), result.confidence);
-  rig::writePly((dir / "points.ply").string(),
-                rig::pointCloudFromDepth(result.depth, rig::srgbToLinear(top)));
+  const std::string out = options.text("out");
+  rig::writeFolderAtomically(out, [&](const std::string& partial) {
+    const std::filesystem::path dir = partial;
+    rig::writeExr((dir / "depth.exr").string(), result.depth);
+    rig::writePng((dir / "depth.png").string(), rig::depth::depthPreview(result.depth));
+    rig::writeExr((dir / "confidence.exr").string(), result.confidence);
+    rig::writePly((dir / "points.ply").string(),
+                  rig::pointCloudFromDepth(result.depth, rig::srgbToLinear(top)));
+  });
   const double measured = cv::countNonZero(result.measured) / static_cast<double>(top.total());
-  std::cout << "wrote depth.exr, depth.png, confidence.exr, points.ply to " << dir.string() << " ("
+  std::cout << "wrote depth.exr, depth.png, confidence.exr, points.ply to " << out << " ("
             << result.disparities << " disparities searched, "
             << static_cast<int>(100 * measured + 0.5) << "% of pixels matched)\n";
   return 0;

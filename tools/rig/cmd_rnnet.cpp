@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "pipeline/core/atomic_file.h"
 #include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
@@ -28,7 +29,7 @@ int runRnnet(int argc, char** argv) {
       .value("model", "FILE", "model file (.rnm); default: the shipped model")
       .flag("float", "use the shipped float model instead of the int8 one")
       .value("threads", "N", "worker threads", "2")
-      .required("out", "DIR", "output folder (created)");
+      .required("out", "DIR", "output folder (written as DIR.partial, then moved into place)");
   if (!options.parse(argc, argv)) return 0;
   const long threads = options.integer("threads");
   if (threads < 1 || threads > 256) throw rig::cli::UsageError("--threads must be 1..256");
@@ -53,13 +54,15 @@ int runRnnet(int argc, char** argv) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  const std::filesystem::path out(options.text("out"));
-  std::filesystem::create_directories(out);
-  rig::writeExr((out / "reflectance.exr").string(), prediction.reflectance);
-  rig::writePng((out / "reflectance.png").string(), rig::linearToSrgb8(prediction.reflectance));
-  rig::writeExr((out / "normal.exr").string(), prediction.normal);
-  rig::writePng((out / "normal.png").string(), rig::encodeNormalPng(prediction.normal));
-  std::cout << "rig rnnet: wrote " << out.string() << " (" << (model.isInt8() ? "int8" : "float")
+  const std::string outDir = options.text("out");
+  rig::writeFolderAtomically(outDir, [&](const std::string& partial) {
+    const std::filesystem::path out(partial);
+    rig::writeExr((out / "reflectance.exr").string(), prediction.reflectance);
+    rig::writePng((out / "reflectance.png").string(), rig::linearToSrgb8(prediction.reflectance));
+    rig::writeExr((out / "normal.exr").string(), prediction.normal);
+    rig::writePng((out / "normal.png").string(), rig::encodeNormalPng(prediction.normal));
+  });
+  std::cout << "rig rnnet: wrote " << outDir << " (" << (model.isInt8() ? "int8" : "float")
             << " model " << modelPath << ", " << in.srgb.cols << "x" << in.srgb.rows << ", "
             << seconds << " s)\n";
   return 0;
