@@ -62,10 +62,18 @@ void runWithHelpers(int helpers, const std::function<void()>& work) {
     }
     call->idle.notify_all();
   });
-  work();
-  std::unique_lock<std::mutex> lock(call->mutex);
-  call->closed = true;
-  call->idle.wait(lock, [&] { return call->running == 0; });
+  auto close = [&] {
+    std::unique_lock<std::mutex> lock(call->mutex);
+    call->closed = true;
+    call->idle.wait(lock, [&] { return call->running == 0; });
+  };
+  try {
+    work();
+  } catch (...) {
+    close();  // helpers still inside `work` must finish before what it refers to goes away
+    throw;
+  }
+  close();
 }
 
 int helperThreadCount() {

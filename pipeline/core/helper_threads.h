@@ -13,7 +13,8 @@ namespace rig::detail {
 // (claiming chunks) and return when none is left: a helper that only gets to start after the
 // caller's run has returned does not run it at all, so nested and concurrent calls never wait
 // for a thread that is busy elsewhere. The pool grows to the largest `helpers` asked for (at most
-// 64) and its threads live until the process ends.
+// 64) and its threads live until the process ends. `work` must not throw on a helper (it would
+// end the process): rig::parallelRanges catches a body's exception and rethrows it here.
 void runWithHelpers(int helpers, const std::function<void()>& work);
 
 // Threads the pool has started so far (tests).
