@@ -722,6 +722,7 @@ nlohmann::json Daemon::Impl::statusJson() const {
                       {"capturing", machine.capturing()},
                       {"calibrating", machine.calibrating()},
                       {"calibration_shots", calibration.shots()},
+                      {"calibration_finish_queued", machine.finishQueued()},
                       {"processing", jobs.current()},
                       {"stored", committed},
                       {"processed", processed},

@@ -479,6 +479,13 @@ TEST(Rigd, RigctlFinishDuringAShotIsAnsweredAfterTheSolve) {
   std::thread finisher([&] {
     finish = request({{"command", "calibrate"}, {"finish", true}}, 30000);
   });
+  bool queuedSeen = false;  // status shows the kept finish while the shot still waits
+  for (int i = 0; i < 40 && !queuedSeen; ++i) {
+    const auto now = request({{"command", "status"}});
+    queuedSeen = now.value("calibration_finish_queued", false) && now["capturing"].get<bool>();
+    if (!queuedSeen) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  EXPECT_TRUE(queuedSeen);
   shooter.join();
   finisher.join();
   daemon.requestStop();
