@@ -149,8 +149,11 @@ TEST(RnnetKernels, VectorRequantizationIsBitExactAtTheExtremes) {
   const int32_t highest = std::numeric_limits<int32_t>::max();
   std::vector<int32_t> values = {lowest, lowest + 1, -1, 0, 1, highest - 1, highest};
   for (int e = 1; e <= 31; ++e) {
-    const int32_t tie = static_cast<int32_t>(int64_t{1} << (e - 1));
-    for (int32_t v : {tie, -tie, 3 * tie, -3 * tie}) values.push_back(v);
+    // Odd multiples of 2^(e-1) that fit in int32 (3 * 2^30 does not).
+    const int64_t tie = int64_t{1} << (e - 1);
+    for (int64_t v : {tie, -tie, 3 * tie, -3 * tie}) {
+      if (v >= lowest && v <= highest) values.push_back(static_cast<int32_t>(v));
+    }
   }
   std::vector<int32_t> bias(16, 0), multiplier, shift;
   for (int c = 0; c < 16; ++c) {
@@ -160,8 +163,10 @@ TEST(RnnetKernels, VectorRequantizationIsBitExactAtTheExtremes) {
     shift.push_back(std::min(s, 30));
   }
   multiplier[3] = highest;
-  for (int32_t lo : {0, 128}) {
-    const RequantTable table = makeRequantTable(bias, multiplier, shift, 128, lo);
+  // Zero point 0: the rescaled value can be INT32_MAX here, and adding a zero point to it would
+  // overflow in the reference itself (real accumulators stay far from that).
+  for (int32_t lo : {0, 100}) {
+    const RequantTable table = makeRequantTable(bias, multiplier, shift, 0, lo);
     // Every value in every lane.
     std::vector<int32_t> acc;
     for (int32_t v : values)
