@@ -12,22 +12,10 @@ namespace {
 
 constexpr int kMaxHelpers = 64;
 
-// The pool behind runWithHelpers: each helper call posts one task per helper it wants.
-class HelperPool {
- public:
-  void post(int helpers, const std::function<void()>& task) {
-    threads_.grow(static_cast<size_t>(std::min(helpers, kMaxHelpers)));
-    for (int i = 0; i < helpers; ++i) threads_.submit(task);
-  }
-  int threads() { return static_cast<int>(threads_.threadCount()); }
-
- private:
-  TaskThreads threads_;
-};
-
-HelperPool& pool() {
-  static HelperPool instance;
-  return instance;
+// The threads behind runWithHelpers: each call posts one task per helper it wants.
+TaskThreads& pool() {
+  static TaskThreads threads;
+  return threads;
 }
 
 // One call's helpers: they run `work` only while the call is open, and the call waits for those
@@ -49,7 +37,7 @@ void runWithHelpers(int helpers, const std::function<void()>& work) {
   }
   auto call = std::make_shared<Call>();
   call->work = &work;
-  pool().post(helpers, [call] {
+  const std::function<void()> help = [call] {
     {
       std::lock_guard<std::mutex> lock(call->mutex);
       if (call->closed) return;
@@ -61,7 +49,9 @@ void runWithHelpers(int helpers, const std::function<void()>& work) {
       --call->running;
     }
     call->idle.notify_all();
-  });
+  };
+  pool().grow(static_cast<size_t>(std::min(helpers, kMaxHelpers)));
+  for (int i = 0; i < helpers; ++i) pool().submit(help);
   auto close = [&] {
     std::unique_lock<std::mutex> lock(call->mutex);
     call->closed = true;
@@ -77,7 +67,7 @@ void runWithHelpers(int helpers, const std::function<void()>& work) {
 }
 
 int helperThreadCount() {
-  return pool().threads();
+  return static_cast<int>(pool().threadCount());
 }
 
 }  // namespace rig::detail

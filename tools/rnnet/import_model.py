@@ -35,9 +35,10 @@ class _SourceTracer(rnnet_model.GraphEmitter):
         super().__init__()
         self.sources = []
         self._pending = None
+        self._head = None  # inside a decoder, the conv no ConvBN claims is its head
 
     def conv(self, x, weight, bias, stride, relu):
-        self.sources.append(self._pending)
+        self.sources.append(self._pending if self._pending is not None else self._head)
         self._pending = None
         return super().conv(x, weight, bias, stride, relu)
 
@@ -46,14 +47,11 @@ class _SourceTracer(rnnet_model.GraphEmitter):
         return super().convbn(x, m)
 
     def decoder(self, features, m):
-        # As GraphEmitter.decoder, with the head marked.
-        d = features[-1]
-        for block, skip in zip(m.blocks, reversed(features[:-1])):
-            d = self.node("add", [self.block(self.node("upsample", [d], factor=2), block), skip], relu=False)
-        d = self.block(self.node("upsample", [d], factor=2), m.final)
-        self._pending = m.head
-        w = m.head.weight.detach().permute(0, 2, 3, 1).contiguous()
-        return self.conv(d, w, m.head.bias.detach(), 1, False)
+        self._head = m.head
+        try:
+            return super().decoder(features, m)
+        finally:
+            self._head = None
 
 
 def conv_tensors(graph, blob):
@@ -128,11 +126,12 @@ def calibrate_on_inputs(model, biases, inputs):
     with torch.no_grad():
         for m, (s1, s2, n) in sums.items():
             mean = s1 / n
-            var = (s2 / n - mean ** 2).clamp_min(0.0)
+            var = s2 / n - mean ** 2
             bn = m.bn
             # Dead channels (variance ~0) keep the identity: any weight gives the same output.
-            var = torch.where(var > 1e-6, var, torch.full_like(var, 1.0)).float()
-            mean = torch.where(s2 / n - (s1 / n) ** 2 > 1e-6, mean, torch.zeros_like(mean)).float()
+            live = var > 1e-6
+            var = torch.where(live, var, torch.ones_like(var)).float()
+            mean = torch.where(live, mean, torch.zeros_like(mean)).float()
             deviation = torch.sqrt(var)
             bn.running_mean.copy_(mean)
             bn.running_var.copy_(var - bn.eps)
