@@ -70,8 +70,9 @@ TEST(ParallelRanges, ManyCallsStartNoNewThreads) {
   }
 }
 
-// What the threads were replaced for: OpenCV calls on a fresh thread each time left memory
-// behind (about 500 bytes a thread for cv::resize); on the pool, 300 calls leave none.
+// A guard on the heap after many OpenCV calls on the helpers (7 KB measured here). It does not
+// tell the old per-call threads apart in this small setting (12 KB with them: rigd's creep showed
+// in a whole pipeline run per capture); ManyCallsStartNoNewThreads does.
 TEST(ParallelRanges, OpenCvCallsOnTheHelpersDoNotGrowTheHeap) {
   const cv::Mat image(512, 1024, CV_8UC3, cv::Scalar(10, 20, 30));
   auto body = [&](int, int) {
