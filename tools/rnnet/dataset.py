@@ -2,9 +2,11 @@
 
 A room folder (tools/rnnet/render_dataset.sh) holds top.png (8-bit sRGB, the input colour),
 depth.exr (radial metres), normal.exr (camera frame, facing the camera) and reflectance.png
-(8-bit sRGB, the target: `rig eval` scores reflectance on sRGB PNGs). Arrays are channel-first
-float tensors, RGB order (OpenCV reads BGR; flipped here).
+(8-bit sRGB, the target: `rig eval` scores reflectance on sRGB PNGs), and where the renderer kept
+it, top.exr (the linear render before the 8-bit clip; times scene.json's exposure it is top.png
+unclipped). Arrays are channel-first float tensors, RGB order (OpenCV reads BGR; flipped here).
 """
+import json
 import math
 import os
 
@@ -15,11 +17,15 @@ import torch  # noqa: E402
 import torch.nn.functional as F  # noqa: E402
 
 import geometry  # noqa: E402
+import rnnet_model  # noqa: E402
 
 REQUIRED = ("top.png", "depth.exr", "normal.exr", "reflectance.png")
 # Optional: our own stereo depth of the room (`rig depth` on top.png + bottom.png), so the net
 # also learns from the depth it will be given in `rig process`, not only from noisy ground truth.
 STEREO_DEPTH = "depth_stereo.exr"
+# Optional: the render in linear radiance, so that augmentations can re-expose and tone-map it
+# without the 8-bit clip (a highlight darkened from a clipped PNG is a flat grey patch).
+RADIANCE = "top.exr"
 
 
 def read_rgb_png(path):
@@ -38,12 +44,23 @@ def read_exr(path):
     return torch.from_numpy(np.ascontiguousarray(img[:, :, ::-1].transpose(2, 0, 1)).astype(np.float32))
 
 
+def read_radiance(folder):
+    """top.exr times the exposure top.png was encoded with (scene.json), or None without it."""
+    path = os.path.join(folder, RADIANCE)
+    if not os.path.isfile(path):
+        return None
+    with open(os.path.join(folder, "scene.json")) as f:
+        exposure = float(json.load(f)["exposure"])
+    return read_exr(path) * exposure
+
+
 def load_room(folder):
-    """(rgb, depth, normal, reflectance, stereo depth or None) tensors of one room, (C, H, W)."""
+    """(rgb, depth, normal, reflectance, stereo depth or None, linear radiance or None) tensors of
+    one room, (C, H, W)."""
     stereo = os.path.join(folder, STEREO_DEPTH)
     return (read_rgb_png(os.path.join(folder, "top.png")), read_exr(os.path.join(folder, "depth.exr")),
             read_exr(os.path.join(folder, "normal.exr")), read_rgb_png(os.path.join(folder, "reflectance.png")),
-            read_exr(stereo) if os.path.isfile(stereo) else None)
+            read_exr(stereo) if os.path.isfile(stereo) else None, read_radiance(folder))
 
 
 def complete_rooms(root):
@@ -117,6 +134,19 @@ def linear_to_srgb(c):
     return torch.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)
 
 
+def filmic_tone(linear, mid_stops=0.0, width_stops=1.78):
+    """Display values in (0, 1) of linear radiance through a filmic-style tone curve: a logistic
+    in stops around middle grey, y = 1 / (1 + exp(-(log2(x / 0.18) - mid_stops) / width_stops)).
+
+    Why: renderers' filmic view transforms (Blender's Filmic: lrg360's bedroom has no clipped
+    pixel, its highlights are compressed) and cameras' JPEG curves are S-curves in log exposure,
+    not the sRGB encoding with its hard clip at 1. With the defaults it is within 0.04 of the sRGB
+    encoding below half of white (mid-tones a little lighter) and compresses above it: white to
+    0.80, 16x white to 0.97."""
+    stops = torch.log2(torch.clamp(linear, min=1e-7) / 0.18)
+    return torch.sigmoid((stops - mid_stops) / width_stops)
+
+
 def rotate_yaw(normal, angle):
     """Normals (3, H, W) of a panorama whose columns were rolled by `angle` radians of longitude."""
     c, s = math.cos(angle), math.sin(angle)
@@ -165,16 +195,22 @@ def uniform(low, high, generator):
 
 
 def recolour(rgb, refl, generator):
+    """recolour_linear() on an sRGB image: (sRGB image clipped like the 8-bit render, sRGB
+    reflectance)."""
+    linear, out = recolour_linear(srgb_to_linear(rgb), refl, generator)
+    return linear_to_srgb(linear), out
+
+
+def recolour_linear(rgb_lin, refl, generator):
     """A different room with the same light: the render's shading S = I / R (linear, per
     channel) is kept, the reflectance is remapped (desaturated towards grey, a random gamma that
     darkens mid-tones and keeps whites, a small tint), the shading's contrast and colour are
-    changed, and the image is recomposed as R' S' (clipped like the 8-bit render).
+    changed, and the image is recomposed as R' S'. Returns (linear image R' S', sRGB R').
 
     Why: rig synth rooms are bright and colourful, evenly lit from the ceiling; real rooms (and
     the lrg360 scenes) are often dim, grey and black, lit by lamps and windows. Clipped pixels of
     the render keep S = 1 / R there, a lower bound, so they stay at or below white."""
     refl_lin = srgb_to_linear(refl)
-    rgb_lin = srgb_to_linear(rgb)
     shading = rgb_lin / torch.clamp(refl_lin, min=1.0 / 255.0)
     grey = (0.2126 * refl_lin[0] + 0.7152 * refl_lin[1] + 0.0722 * refl_lin[2]).unsqueeze(0)
     saturation = uniform(0.0, 1.0, generator) ** 0.7
@@ -185,37 +221,101 @@ def recolour(rgb, refl, generator):
     median = torch.clamp(shading.median(), min=1e-4)
     shading = median * (shading / median) ** math.exp(uniform(-0.2, 0.5, generator))
     shading = shading * torch.exp(torch.empty(3, 1, 1).uniform_(-0.12, 0.12, generator=generator))
-    return linear_to_srgb(out * shading), linear_to_srgb(out)
+    return out * shading, linear_to_srgb(out)
+
+
+def light_patch(linear, depth, normal, generator):
+    """The image with a patch of sunlight (or a shadow) cast on one floor or wall plane: the
+    radiance of that plane's pixels inside a soft-edged, sheared window shape (optionally split
+    by mullions) is multiplied by one factor, 1.5-5 for sun, 0.4-0.7 for a shadow; reflectance is
+    unchanged. Returns the new linear image (the input when no plane is found).
+
+    Why: rig synth's windows are area lights, so its rooms have no sharp sun patches, while real
+    rooms (and lrg360's bedroom, whose walls and floor carry them) do; a net that never saw one
+    reads it as paint. Texture continues through a patch with the same colour ratio, which is
+    what tells light from a poster."""
+    _, h, w = depth.shape
+    points = depth * rnnet_model.viewing_directions(h, w)
+    floor = float(torch.rand(1, generator=generator)) < 0.5
+    candidates = (normal[1] < -0.9) if floor else (normal[1].abs() < 0.2)
+    candidates = candidates & (depth[0] > 0)
+    index = torch.nonzero(candidates.flatten())
+    if len(index) < 64:
+        return linear
+    pick = int(index[int(torch.randint(len(index), (1,), generator=generator))])
+    n0 = normal[:, pick // w, pick % w]
+    p0 = points[:, pick // w, pick % w]
+    offset = (points * n0.view(3, 1, 1)).sum(0) - float((n0 * p0).sum())
+    on_plane = ((normal * n0.view(3, 1, 1)).sum(0) > 0.95) & (offset.abs() < 0.05 * depth[0])
+    # Plane axes: u horizontal, v the other one (down on walls, a random heading on the floor).
+    if floor:
+        heading = uniform(0.0, 2 * math.pi, generator)
+        u_axis = torch.tensor([math.cos(heading), 0.0, math.sin(heading)])
+    else:
+        u_axis = torch.linalg.cross(n0, torch.tensor([0.0, 1.0, 0.0]))
+        u_axis = u_axis / torch.clamp(torch.linalg.norm(u_axis), min=1e-6)
+    v_axis = torch.linalg.cross(n0, u_axis)
+    rel = points - p0.view(3, 1, 1)
+    u = (rel * u_axis.view(3, 1, 1)).sum(0)
+    v = (rel * v_axis.view(3, 1, 1)).sum(0)
+    u = u - uniform(-0.8, 0.8, generator) * v  # shear: the sun's slant through the window
+    half_u, half_v = uniform(0.25, 1.0, generator), uniform(0.25, 1.0, generator)
+    soft = uniform(0.01, 0.08, generator)
+    inside = torch.sigmoid((half_u - u.abs()) / soft) * torch.sigmoid((half_v - v.abs()) / soft)
+    if float(torch.rand(1, generator=generator)) < 0.5:
+        bar = uniform(0.02, 0.06, generator)
+        inside = inside * torch.sigmoid((u.abs() - bar) / soft)
+        if float(torch.rand(1, generator=generator)) < 0.5:
+            inside = inside * torch.sigmoid((v.abs() - bar) / soft)
+    if float(torch.rand(1, generator=generator)) < 0.25:
+        factor = uniform(0.4, 0.7, generator)
+    else:
+        factor = math.exp(uniform(math.log(1.5), math.log(5.0), generator))
+    gain = 1.0 + (factor - 1.0) * inside * on_plane.float()
+    return linear * gain.unsqueeze(0)
 
 
 def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recolour_probability=0.0,
-                    stereo_probability=0.0, exposure_range=(-0.7, 0.7)):
+                    stereo_probability=0.0, exposure_range=(-0.7, 0.7), tone_probability=0.0,
+                    tone_mid_range=(-0.6, 0.6), tone_width_range=(1.5, 2.1), patch_probability=0.0):
     """A training batch (input, reflectance target, normal target) at 1/factor of the render size.
 
-    recolour_probability: share of samples recoloured (recolour()); stereo_probability: share of
+    recolour_probability: share of samples recoloured (recolour_linear()); stereo_probability: share of
     samples of rooms that have our stereo depth that take it as input instead of ground truth
-    (those get no extra depth noise: the stereo errors are the real thing)."""
+    (those get no extra depth noise: the stereo errors are the real thing); tone_probability:
+    share of samples whose colour goes through filmic_tone() with a random middle (stops) and
+    width instead of the clipped sRGB encoding (from the unclipped radiance where the room has
+    it, else from the decoded PNG); patch_probability: share of samples given a light_patch()."""
     rgbs, depths, normals, refls, stereo_flags = [], [], [], [], []
     for _ in range(batch):
         i = pool.pick(generator)
-        rgb, depth, normal, refl, stereo = (None if t is None else t.float() for t in pool.rooms[i])
+        room = [None if t is None else t.float() for t in pool.rooms[i]]
+        rgb, depth, normal, refl, stereo = room[:5]
+        radiance = room[5] if len(room) > 5 else None
+        linear = radiance if radiance is not None else srgb_to_linear(rgb)
         use_stereo = stereo is not None and float(torch.rand(1, generator=generator)) < stereo_probability
         if use_stereo:
             depth = stereo
         stereo_flags.append(use_stereo)
         if float(torch.rand(1, generator=generator)) < recolour_probability:
-            rgb, refl = recolour(rgb, refl, generator)
-        w = rgb.shape[2]
+            linear, refl = recolour_linear(linear, refl, generator)
+        if patch_probability > 0 and float(torch.rand(1, generator=generator)) < patch_probability:
+            linear = light_patch(linear, room[1], normal, generator)
+        w = linear.shape[2]
         shift = int(torch.randint(w, (1,), generator=generator))
-        rgb, depth, normal, refl = (torch.roll(t, shift, 2) for t in (rgb, depth, normal, refl))
+        linear, depth, normal, refl = (torch.roll(t, shift, 2) for t in (linear, depth, normal, refl))
         normal = rotate_yaw(normal, shift * 2 * math.pi / w)
         if float(torch.rand(1, generator=generator)) < 0.5:
             # Mirror about the x = 0 plane: longitude -> -longitude, which maps column c to
             # W - 1 - c (pixel centres are symmetric about the image centre); n_x flips.
-            rgb, depth, normal, refl = (torch.flip(t, [2]) for t in (rgb, depth, normal, refl))
+            linear, depth, normal, refl = (torch.flip(t, [2]) for t in (linear, depth, normal, refl))
             normal = normal * torch.tensor([-1.0, 1.0, 1.0]).view(3, 1, 1)
         exposure = math.exp(uniform(exposure_range[0], exposure_range[1], generator))
-        rgb = linear_to_srgb(srgb_to_linear(rgb) * exposure)
+        linear = linear * exposure
+        if tone_probability > 0 and float(torch.rand(1, generator=generator)) < tone_probability:
+            rgb = filmic_tone(linear, uniform(*tone_mid_range, generator), uniform(*tone_width_range, generator))
+        else:
+            rgb = linear_to_srgb(linear)
         rgbs.append(rgb), depths.append(depth), normals.append(normal), refls.append(refl)
     rgb, depth, normal, refl = (torch.stack(t) for t in (rgbs, depths, normals, refls))
     rgb, depth, normal, refl = downsample(rgb, depth, normal, refl, factor)

@@ -101,7 +101,7 @@ def load_folded(model, tensors, sources):
 def room_inputs(folders):
     """The network input of each rendered room (its colour and ground-truth depth)."""
     for folder in folders:
-        rgb, depth, _, _, _ = dataset.load_room(folder)
+        rgb, depth = dataset.load_room(folder)[:2]
         yield dataset.make_input(rgb.unsqueeze(0), depth.unsqueeze(0))
 
 

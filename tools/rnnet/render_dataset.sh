@@ -7,8 +7,9 @@
 # With "stereo", bottom.png is kept and our own stereo depth of the pair (`rig depth`, what
 # `rig process` feeds RN-Net) is written as depth_stereo.exr: training can take it as input
 # (train.py --stereo) and tools/rnnet/evaluate_process.sh scores rig process end to end.
-# Keeps only what training reads (top.png, depth.exr, normal.exr, reflectance.exr, scene.json)
-# so 400 rooms stay well under 1 GB; data never goes into the repository.
+# Keeps only what training reads (top.png, top.exr, depth.exr, normal.exr, reflectance.exr,
+# scene.json) so 400 rooms at 256x512 stay under 2 GB; data never goes into the repository.
+# top.exr is the linear render before 8-bit clipping: training tone-maps it (train.py --tone).
 set -euo pipefail
 rig=${1:?rig binary}; out=${2:?output dir}; first=${3:?first seed}; last=${4:?last seed}
 size=${5:-256x512}; supersample=${6:-2}; stereo=${7:-}; style=${8:-classic}; finish=${9:-matte}
@@ -25,7 +26,7 @@ for ((seed = first; seed <= last; seed++)); do
   rm -rf "$dir" "$dir.partial"
   "$rig" synth --seed "$seed" --size "$size" --supersample "$supersample" --style "$style" \
     "${finish_flag[@]}" --threads 2 --out "$dir"
-  rm -f "$dir"/bottom.exr "$dir"/shading.exr "$dir"/top.exr
+  rm -f "$dir"/bottom.exr "$dir"/shading.exr
   if [[ "$stereo" == stereo ]]; then
     baseline=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["baseline"])' "$dir/scene.json")
     "$rig" depth --top "$dir/top.png" --bottom "$dir/bottom.png" --baseline "$baseline" --out "$dir/.depth"

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Tests of the training data's augmentations (dataset.py): recolouring and stereo depth.
+"""Tests of the training data's augmentations (dataset.py): recolouring, stereo depth, tone curves,
+light patches.
 
   /usr/bin/python3 tools/rnnet/test_dataset.py      (ctest -L training, when torch is installed)
 """
@@ -14,8 +15,9 @@ import torch  # noqa: E402
 import dataset  # noqa: E402
 
 
-def fake_room(h=16, w=32, seed=0, stereo=True):
-    """A room as RoomPool keeps it: colour = sRGB(R * S) clipped, planar depth, normals."""
+def fake_room(h=16, w=32, seed=0, stereo=True, radiance=True):
+    """A room as RoomPool keeps it: colour = sRGB(R * S) clipped, planar depth, normals, and the
+    unclipped radiance R * S (a third of it above white)."""
     g = torch.Generator().manual_seed(seed)
     refl_lin = torch.rand(3, h, w, generator=g) * 0.9 + 0.05
     shading = torch.rand(1, h, w, generator=g).expand(3, h, w) * 1.5
@@ -24,7 +26,8 @@ def fake_room(h=16, w=32, seed=0, stereo=True):
     normal = torch.zeros(3, h, w)
     normal[2] = -1.0
     stereo_depth = torch.full((1, h, w), 2.5) if stereo else None
-    return (rgb, depth, normal, dataset.linear_to_srgb(refl_lin), stereo_depth)
+    return (rgb, depth, normal, dataset.linear_to_srgb(refl_lin), stereo_depth,
+            refl_lin * shading if radiance else None)
 
 
 class Pool(dataset.RoomPool):
@@ -73,7 +76,7 @@ class WeightedSamplingTest(unittest.TestCase):
 
 class RecolourTest(unittest.TestCase):
     def test_image_is_the_new_reflectance_times_the_new_shading(self):
-        rgb, _, _, refl, _ = fake_room()
+        rgb, _, _, refl, _, _ = fake_room()
         g = torch.Generator().manual_seed(3)
         new_rgb, new_refl = dataset.recolour(rgb, refl, g)
         self.assertEqual(new_rgb.shape, rgb.shape)
@@ -96,7 +99,7 @@ class RecolourTest(unittest.TestCase):
             self.assertLess(float(fit[0]), math.exp(0.5) + 0.01)
 
     def test_reflectance_gets_greyer_or_darker_on_average(self):
-        rgb, _, _, refl, _ = fake_room(seed=1)
+        rgb, _, _, refl, _, _ = fake_room(seed=1)
         g = torch.Generator().manual_seed(5)
         spread = lambda r: float((r - r.mean(0, keepdim=True)).abs().mean())
         spreads, means = [], []
@@ -128,6 +131,96 @@ class StereoDepthTest(unittest.TestCase):
         x, _, _ = dataset.augmented_batch(pool, 1, 1, g, noise_probability=0.0, stereo_probability=1.0)
         self.assertTrue(torch.allclose(x[:, 3], torch.full_like(x[:, 3], 3.0)))
 
+
+class ToneTest(unittest.TestCase):
+    def test_filmic_curve_is_increasing_and_compresses_instead_of_clipping(self):
+        x = torch.logspace(-3, 1.5, 200)
+        y = dataset.filmic_tone(x)
+        self.assertTrue(bool((y[1:] > y[:-1]).all()))
+        self.assertLess(float(y.max()), 1.0)
+        self.assertAlmostEqual(float(dataset.filmic_tone(torch.tensor(0.18))), 0.5, places=5)
+        # Near the sRGB encoding in the shadows, well below it at white.
+        dark = torch.tensor([0.004, 0.016, 0.03])
+        self.assertLess(float((dataset.filmic_tone(dark) - dataset.linear_to_srgb(dark)).abs().max()), 0.02)
+        self.assertLess(float(dataset.filmic_tone(torch.tensor(1.0))), 0.85)
+
+    def batch_colour(self, room, tone_probability):
+        pool = Pool([room])
+        g = torch.Generator().manual_seed(0)
+        x, _, _ = dataset.augmented_batch(pool, 1, 1, g, noise_probability=0.0, exposure_range=(0.0, 0.0),
+                                          tone_probability=tone_probability, tone_mid_range=(0.0, 0.0),
+                                          tone_width_range=(1.78, 1.78))
+        return x[0, :3]
+
+    def test_tone_mapped_input_keeps_the_highlights_the_png_clipped(self):
+        room = fake_room(w=32)
+        radiance = room[5]
+        colour = self.batch_colour(room, 1.0)
+        self.assertGreater(int((radiance > 1.0).sum()), 50)
+        self.assertLess(float(colour.max()), 0.99)
+        # The same pixels up to the yaw roll and mirror: sorted values per channel, and the ones
+        # above white are told apart (no clip).
+        for c in range(3):
+            expected = torch.sort(dataset.filmic_tone(radiance[c]).flatten()).values
+            got = torch.sort(colour[c].flatten()).values
+            self.assertLess(float((got - expected).abs().max()), 2e-3)
+            bright = got[expected > float(dataset.filmic_tone(torch.tensor(1.0)))]
+            self.assertGreater(float(bright.max() - bright.min()), 0.02)
+
+    def test_without_tone_curve_the_radiance_is_encoded_and_clipped_like_the_png(self):
+        room = fake_room(w=32)
+        colour = self.batch_colour(room, 0.0)
+        expected = torch.sort(room[0].flatten()).values
+        self.assertLess(float((torch.sort(colour.flatten()).values - expected).abs().max()), 2e-3)
+
+    def test_rooms_without_radiance_are_tone_mapped_from_the_png(self):
+        room = fake_room(w=32, radiance=False)
+        colour = self.batch_colour(room, 1.0)
+        expected = torch.sort(dataset.filmic_tone(dataset.srgb_to_linear(room[0])).flatten()).values
+        self.assertLess(float((torch.sort(colour.flatten()).values - expected).abs().max()), 2e-3)
+
+
+def floor_and_dome(h=64, w=128):
+    """Depth and normals of a camera 1.5 m above a floor, under a dome of radius 4 m whose
+    normals (all one slanted direction) make it neither floor nor wall."""
+    import rnnet_model
+    d = rnnet_model.viewing_directions(h, w)
+    floor = d[1] > 0.4
+    depth = torch.where(floor, 1.5 / torch.clamp(d[1], min=1e-3), torch.full_like(d[1], 4.0)).unsqueeze(0)
+    slanted = torch.tensor([0.6, 0.6, 0.53]) / torch.linalg.norm(torch.tensor([0.6, 0.6, 0.53]))
+    normal = torch.where(floor.unsqueeze(0), torch.tensor([0.0, -1.0, 0.0]).view(3, 1, 1),
+                         slanted.view(3, 1, 1).expand(3, h, w))
+    return depth, normal, floor
+
+
+class LightPatchTest(unittest.TestCase):
+    def test_patches_change_one_plane_by_one_factor(self):
+        depth, normal, floor = floor_and_dome()
+        image = torch.rand(3, *floor.shape, generator=torch.Generator().manual_seed(1)) + 0.1
+        changed_any = 0
+        for seed in range(12):
+            out = dataset.light_patch(image, depth, normal, torch.Generator().manual_seed(seed))
+            gain = out / image
+            changed = (gain - 1.0).abs() > 1e-3
+            if not bool(changed.any()):
+                continue
+            changed_any += 1
+            # Only floor pixels, the same gain in every channel, within the shadow and sun ranges.
+            self.assertFalse(bool((changed.any(0) & ~floor).any()), f"seed {seed}")
+            self.assertTrue(torch.allclose(gain[0], gain[1], atol=1e-4))
+            self.assertGreaterEqual(float(gain.min()), 0.4 - 1e-4)
+            self.assertLessEqual(float(gain.max()), 5.0 + 1e-4)
+            # A patch, not the whole floor.
+            self.assertLess(int(changed[0].sum()), int(floor.sum()))
+        self.assertGreater(changed_any, 2)
+
+    def test_batches_with_patches_keep_the_reflectance_target(self):
+        room = fake_room(w=32)
+        _, refl, _ = dataset.augmented_batch(Pool([room]), 1, 1, torch.Generator().manual_seed(4),
+                                             patch_probability=1.0)
+        # Rolled and maybe mirrored, but the same values.
+        expected = torch.sort(room[3].flatten()).values
+        self.assertLess(float((torch.sort(refl.flatten()).values - expected).abs().max()), 2e-3)
 
 if __name__ == "__main__":
     unittest.main()

@@ -100,6 +100,14 @@ def main():
                    help="share of samples with depth_stereo.exr that take it as input")
     p.add_argument("--exposure", type=float, nargs=2, default=[-0.7, 0.7], metavar=("LOW", "HIGH"),
                    help="log exposure range of the linear image")
+    p.add_argument("--tone", type=float, default=0.0,
+                   help="share of samples tone-mapped by a filmic curve instead of sRGB (dataset.filmic_tone)")
+    p.add_argument("--tone-mid", type=float, nargs=2, default=[-0.6, 0.6], metavar=("LOW", "HIGH"),
+                   help="range of the filmic curve's middle, stops from middle grey")
+    p.add_argument("--patch", type=float, default=0.0,
+                   help="share of samples with a sun patch or shadow on a wall or the floor (dataset.light_patch)")
+    p.add_argument("--tone-width", type=float, nargs=2, default=[1.5, 2.1], metavar=("LOW", "HIGH"),
+                   help="range of the filmic curve's width, stops")
     args = p.parse_args()
     torch.set_num_threads(args.threads)
     torch.manual_seed(args.seed)
@@ -142,7 +150,11 @@ def main():
                                                       2 if small else 1, generator,
                                                       recolour_probability=args.recolour,
                                                       stereo_probability=args.stereo,
-                                                      exposure_range=args.exposure)
+                                                      exposure_range=args.exposure,
+                                                      tone_probability=args.tone,
+                                                      tone_mid_range=args.tone_mid,
+                                                      tone_width_range=args.tone_width,
+                                                      patch_probability=args.patch)
         refl, normal = model(x)
         lr_loss = reflectance_loss(refl, refl_t)
         ln_loss = normal_loss(normal, normal_t)
