@@ -36,7 +36,8 @@ void writeAtomically(const std::string& path,
 }
 
 void writeFolderAtomically(const std::string& dir,
-                           const std::function<void(const std::string&)>& write) {
+                           const std::function<void(const std::string&)>& write,
+                           ExistingFolder existing) {
   namespace fs = std::filesystem;
   fs::path target = fs::path(dir).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();
@@ -56,6 +57,20 @@ void writeFolderAtomically(const std::string& dir,
     write(partial.string());
     if (!fs::exists(target, ec)) {
       fs::rename(partial, target);
+      return;
+    }
+    if (existing == ExistingFolder::kReplace) {
+      // Renames only, so at every moment either the old or the new folder is complete.
+      const fs::path old = target.string() + ".old";
+      fs::remove_all(old);
+      fs::rename(target, old);
+      fs::rename(partial, target, ec);
+      if (ec) {
+        const std::error_code failed = ec;
+        fs::rename(old, target, ec);  // put the old folder back under its name
+        throw fs::filesystem_error("rename", partial, target, failed);
+      }
+      fs::remove_all(old, ec);
       return;
     }
     for (const auto& entry : fs::directory_iterator(partial)) {

@@ -252,32 +252,17 @@ void checkResultDirectory(const std::string& dirPath, bool overwrite) {
 nlohmann::json writeProcessResult(const ProcessResult& result, const std::string& dirPath,
                                   const WriteOptions& options) {
   const fs::path dir = fs::path(dirPath).lexically_normal();
-  const fs::path partial = dir.string() + ".partial";
   std::error_code ec;
   if (fs::exists(dir, ec) && !options.overwrite) {
     throw Error(dir.string() + ": already exists (choose another --out or pass --overwrite)");
   }
-  fs::remove_all(partial, ec);
-  if (!fs::create_directories(partial, ec) || ec) {
-    throw Error(partial.string() + ": cannot create (" + ec.message() + ")");
-  }
   nlohmann::json manifest = options.manifest;
-  try {
-    writeAll(result, partial, std::max(1, options.threads), manifest);
-    const fs::path old = dir.string() + ".old";
-    if (fs::exists(dir)) {
-      fs::remove_all(old);
-      fs::rename(dir, old);
-    }
-    fs::rename(partial, dir);
-    fs::remove_all(old, ec);
-  } catch (const fs::filesystem_error& e) {
-    fs::remove_all(partial, ec);
-    throw Error(dir.string() + ": cannot write results (" + e.code().message() + ")");
-  } catch (...) {
-    fs::remove_all(partial, ec);
-    throw;
-  }
+  writeFolderAtomically(
+      dir.string(),
+      [&](const std::string& partial) {
+        writeAll(result, partial, std::max(1, options.threads), manifest);
+      },
+      ExistingFolder::kReplace);
   return manifest;
 }
 

@@ -1,5 +1,5 @@
 // writeFolderAtomically: a folder of results appears whole or not at all, next to what an
-// existing folder already holds.
+// existing folder already holds (merge) or in its place (replace).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -56,6 +56,35 @@ TEST(AtomicFolder, AnExistingFolderKeepsItsOtherFilesAndGetsTheNewOnes) {
   EXPECT_EQ(readText(dir / "mine.txt"), "keep");
   EXPECT_EQ(readText(dir / "a.txt"), "new");
   EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+  fs::remove_all(dir);
+}
+
+TEST(AtomicFolder, ReplacingSwapsTheWholeFolderAndKeepsTheOldOneOnFailure) {
+  const fs::path dir = freshDir("replace");
+  fs::create_directories(dir);
+  writeText(dir / "stale.txt", "from the last run");
+  writeText(dir / "a.txt", "old");
+  EXPECT_THROW(rig::writeFolderAtomically(
+                   dir.string(),
+                   [&](const std::string& partial) {
+                     writeText(fs::path(partial) / "a.txt", "half");
+                     throw rig::Error("disk full");
+                   },
+                   rig::ExistingFolder::kReplace),
+               rig::Error);
+  EXPECT_EQ(readText(dir / "a.txt"), "old");
+  EXPECT_TRUE(fs::exists(dir / "stale.txt"));
+  rig::writeFolderAtomically(
+      dir.string(),
+      [&](const std::string& partial) {
+        EXPECT_EQ(readText(dir / "a.txt"), "old");  // the old folder is whole while writing
+        writeText(fs::path(partial) / "a.txt", "new");
+      },
+      rig::ExistingFolder::kReplace);
+  EXPECT_EQ(readText(dir / "a.txt"), "new");
+  EXPECT_FALSE(fs::exists(dir / "stale.txt"));
+  EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+  EXPECT_FALSE(fs::exists(dir.string() + ".old"));
   fs::remove_all(dir);
 }
 

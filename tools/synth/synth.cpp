@@ -415,20 +415,10 @@ void writeSynthOutput(const SynthResult& result, const SynthOptions& options,
                       const std::string& directory) {
   const OutputPaths paths = outputPaths(directory);
   requireReplaceable(paths.target);
-  createPartial(paths.partial);
-  std::error_code ec;
-  try {
-    writeLayout(result, options, paths.partial);
-    if (fs::exists(paths.target, ec)) fs::remove_all(paths.target, ec);
-    fs::rename(paths.partial, paths.target, ec);
-    if (ec) {
-      throw Error("cannot rename " + paths.partial.string() + " to " + paths.target.string() +
-                  ": " + ec.message());
-    }
-  } catch (...) {
-    fs::remove_all(paths.partial, ec);
-    throw;
-  }
+  writeFolderAtomically(
+      paths.target.string(),
+      [&](const std::string& partial) { writeLayout(result, options, partial); },
+      ExistingFolder::kReplace);
 }
 
 }  // namespace rig::synth
