@@ -68,6 +68,33 @@ TEST_F(RnnetCli, WritesFourOutputsWithTheShippedModel) {
     }
 }
 
+// --mirror is the mean of the direct run and the run on the mirrored panorama, mirrored back:
+// checked against two plain runs (the top image's gradient makes the two runs differ).
+TEST_F(RnnetCli, MirrorAveragesTheDirectAndTheMirroredRun) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  cv::Mat flippedTop, flippedDepth;
+  cv::flip(rig::readPng(in("top.png")), flippedTop, 1);
+  cv::flip(rig::readExr(in("depth.exr")), flippedDepth, 1);
+  rig::writePng(in("flipped.png"), flippedTop);
+  rig::writeExr(in("flipped.exr"), flippedDepth);
+  const auto rnnet = [&](const std::string& top, const std::string& depth, const std::string& out,
+                         const std::string& extra) {
+    const RigRun run = runRig("rnnet --top " + in(top) + " --depth " + in(depth) + " --threads 1" +
+                              extra + " --out " + in(out));
+    EXPECT_EQ(run.exitCode, 0) << run.output;
+    return rig::readExr(in(out + "/reflectance.exr"));
+  };
+  const cv::Mat direct = rnnet("top.png", "depth.exr", "direct", "");
+  const cv::Mat flippedRun = rnnet("flipped.png", "flipped.exr", "flipped", "");
+  const cv::Mat averaged = rnnet("top.png", "depth.exr", "mirror", " --mirror");
+  ASSERT_FALSE(direct.empty() || flippedRun.empty() || averaged.empty());
+  cv::Mat mirroredBack, expected;
+  cv::flip(flippedRun, mirroredBack, 1);
+  cv::addWeighted(direct, 0.5, mirroredBack, 0.5, 0.0, expected);
+  EXPECT_GT(cv::norm(direct, mirroredBack, cv::NORM_INF), 1e-3);  // the two runs differ
+  EXPECT_LT(cv::norm(averaged, expected, cv::NORM_INF), 1e-5);
+}
+
 // The folder appears whole: nothing is left under its name or as .partial when it cannot be
 // written (a file in the way), and an existing folder keeps its other files.
 TEST_F(RnnetCli, OutputFolderIsWrittenWholeOrNotAtAll) {

@@ -10,6 +10,7 @@
 #include "pipeline/core/normal_codec.h"
 #include "pipeline/rnnet/depth_normals.h"
 #include "pipeline/rnnet/model.h"
+#include "pipeline/rnnet/run_mirrored.h"
 #include "tools/cli/options.h"
 #include "tools/rig/command.h"
 #include "tools/rig/rnnet_inputs.h"
@@ -28,6 +29,9 @@ int runRnnet(int argc, char** argv) {
       .required("depth", "EXR", "radial depth of the top image (one channel, metres)")
       .value("model", "FILE", "model file (.rnm); default: the shipped model")
       .flag("float", "use the shipped float model instead of the int8 one")
+      .flag("mirror",
+            "average with a run on the left-right mirrored panorama, as `rig process` does by "
+            "default (twice the time, slightly better)")
       .value("threads", "N", "worker threads", "2")
       .required("out", "DIR", "output folder (written as DIR.partial, then moved into place)");
   if (!options.parse(argc, argv)) return 0;
@@ -50,7 +54,10 @@ int runRnnet(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   rig::rnnet::RunOptions run;
   run.threads = static_cast<int>(threads);
-  const rig::rnnet::Prediction prediction = model.run(in.srgb, in.depth, run);
+  // Height 0: the net runs at the input's own size, as without --mirror.
+  const rig::rnnet::Prediction prediction =
+      options.flagSet("mirror") ? rig::rnnet::runMirrorAveraged(model, in.srgb, in.depth, run, 0)
+                                : model.run(in.srgb, in.depth, run);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -63,8 +70,8 @@ int runRnnet(int argc, char** argv) {
     rig::writePng((out / "normal.png").string(), rig::encodeNormalPng(prediction.normal));
   });
   std::cout << "rig rnnet: wrote " << outDir << " (" << (model.isInt8() ? "int8" : "float")
-            << " model " << modelPath << ", " << in.srgb.cols << "x" << in.srgb.rows << ", "
-            << seconds << " s)\n";
+            << " model " << modelPath << (options.flagSet("mirror") ? ", mirror-averaged" : "")
+            << ", " << in.srgb.cols << "x" << in.srgb.rows << ", " << seconds << " s)\n";
   return 0;
 }
 
