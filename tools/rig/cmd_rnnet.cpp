@@ -54,10 +54,11 @@ int runRnnet(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   rig::rnnet::RunOptions run;
   run.threads = static_cast<int>(threads);
+  const bool mirror = options.flagSet("mirror");
   // Height 0: the net runs at the input's own size, as without --mirror.
   const rig::rnnet::Prediction prediction =
-      options.flagSet("mirror") ? rig::rnnet::runMirrorAveraged(model, in.srgb, in.depth, run, 0)
-                                : model.run(in.srgb, in.depth, run);
+      mirror ? rig::rnnet::runMirrorAveraged(model, in.srgb, in.depth, run, 0)
+             : model.run(in.srgb, in.depth, run);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -70,8 +71,8 @@ int runRnnet(int argc, char** argv) {
     rig::writePng((out / "normal.png").string(), rig::encodeNormalPng(prediction.normal));
   });
   std::cout << "rig rnnet: wrote " << outDir << " (" << (model.isInt8() ? "int8" : "float")
-            << " model " << modelPath << (options.flagSet("mirror") ? ", mirror-averaged" : "")
-            << ", " << in.srgb.cols << "x" << in.srgb.rows << ", " << seconds << " s)\n";
+            << " model " << modelPath << (mirror ? ", mirror-averaged" : "") << ", " << in.srgb.cols
+            << "x" << in.srgb.rows << ", " << seconds << " s)\n";
   return 0;
 }
 
