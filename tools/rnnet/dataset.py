@@ -176,6 +176,31 @@ def noisy_depth(depth, generator, max_relative=0.03):
     return depth * (1.0 + amount * noise)
 
 
+def stereo_errors(depth, generator):
+    """Depth with errors like our stereo's on lrg360's bedroom (session 12, its error map):
+    a multiplicative wobble in blobs 10-40 px wide at 256 rows (AbsRel 5-15 % there, against
+    1-2 % on rig synth rooms, whose stereo depth is all the net saw of such errors), and 1-3
+    rectangles where the matcher carried the depth of their left and right borders straight
+    across, as it does over glass doors, their frames and textureless walls and ceilings (the
+    truth sees through the glass, the stereo sees the frame). (1, H, W) -> (1, H, W)."""
+    h, w = depth.shape[1:]
+    sigma = uniform(2.0, 8.0, generator) * h / 256
+    noise = gaussian_blur(torch.randn((1, 1, h, w), generator=generator), sigma)[0]
+    noise = noise / torch.clamp(noise.std(), min=1e-6)
+    out = depth * torch.exp(uniform(0.02, 0.08, generator) * noise)
+    for _ in range(int(torch.randint(1, 4, (1,), generator=generator))):
+        rw = max(2, int(uniform(0.03, 0.2, generator) * w))
+        rh = max(2, int(uniform(0.05, 0.35, generator) * h))
+        u0 = int(torch.randint(w, (1,), generator=generator))
+        v0 = int(uniform(0.15, 0.75, generator) * h) - rh // 2
+        v0 = min(max(v0, 0), h - rh)
+        cols = [(u0 + k) % w for k in range(rw)]
+        left, right = out[0, v0:v0 + rh, cols[0]], out[0, v0:v0 + rh, cols[-1]]
+        t = torch.linspace(0.0, 1.0, rw).view(1, rw)
+        out[0, v0:v0 + rh, cols] = left.view(-1, 1) * (1 - t) + right.view(-1, 1) * t
+    return out
+
+
 def make_input(rgb, depth):
     """(n, 7, h, w) network input: sRGB RGB, depth (m), normals from the depth."""
     return torch.cat([rgb, depth, geometry.depth_normals(depth)], 1)
@@ -277,7 +302,8 @@ def light_patch(linear, depth, normal, generator):
 
 def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recolour_probability=0.0,
                     stereo_probability=0.0, exposure_range=(-0.7, 0.7), tone_probability=0.0,
-                    tone_mid_range=(-0.6, 0.6), tone_width_range=(1.5, 2.1), patch_probability=0.0):
+                    tone_mid_range=(-0.6, 0.6), tone_width_range=(1.5, 2.1), patch_probability=0.0,
+                    depth_error_probability=0.0):
     """A training batch (input, reflectance target, normal target) at 1/factor of the render size.
 
     recolour_probability: share of samples recoloured (recolour_linear()); stereo_probability: share of
@@ -285,7 +311,9 @@ def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recol
     (those get no extra depth noise: the stereo errors are the real thing); tone_probability:
     share of samples whose colour goes through filmic_tone() with a random middle (stops) and
     width instead of the clipped sRGB encoding (from the unclipped radiance where the room has
-    it, else from the decoded PNG); patch_probability: share of samples given a light_patch()."""
+    it, else from the decoded PNG); patch_probability: share of samples given a light_patch();
+    depth_error_probability: share of samples whose input depth (true or stereo) gets
+    stereo_errors() (they get no extra depth noise either)."""
     rgbs, depths, normals, refls, stereo_flags = [], [], [], [], []
     for _ in range(batch):
         i = pool.pick(generator)
@@ -296,6 +324,9 @@ def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recol
         use_stereo = stereo is not None and float(torch.rand(1, generator=generator)) < stereo_probability
         if use_stereo:
             depth = stereo
+        if depth_error_probability > 0 and float(torch.rand(1, generator=generator)) < depth_error_probability:
+            depth = stereo_errors(depth, generator)
+            use_stereo = True  # the errors are the noise
         stereo_flags.append(use_stereo)
         if float(torch.rand(1, generator=generator)) < recolour_probability:
             linear, refl = recolour_linear(linear, refl, generator)

@@ -132,6 +132,34 @@ class StereoDepthTest(unittest.TestCase):
         self.assertTrue(torch.allclose(x[:, 3], torch.full_like(x[:, 3], 3.0)))
 
 
+class StereoErrorsTest(unittest.TestCase):
+    def test_errors_wobble_the_depth_and_carry_border_depths_across_rectangles(self):
+        g = torch.Generator().manual_seed(3)
+        # A depth that is not linear along rows (a cosine of longitude), so a carried-across
+        # rectangle is the only place where a row is exactly linear.
+        u = torch.arange(128, dtype=torch.float32)
+        depth = (3.0 + torch.cos(u / 128 * 2 * math.pi)).view(1, 1, 128).expand(1, 64, 128).clone()
+        out = dataset.stereo_errors(depth, g)
+        self.assertEqual(out.shape, depth.shape)
+        relative = (out / depth - 1).abs()
+        self.assertGreater(float(relative.mean()), 0.005)
+        self.assertLess(float(relative.max()), 0.6)
+        second = (out[0, :, 2:] - 2 * out[0, :, 1:-1] + out[0, :, :-2]).abs()
+        wobble = (depth[0, :, 2:] - 2 * depth[0, :, 1:-1] + depth[0, :, :-2]).abs()
+        linear = second < 0.05 * float(wobble.max())
+        self.assertGreater(float(linear.float().mean()), 0.002)
+        self.assertLess(float(linear.float().mean()), 0.5)
+
+    def test_batches_with_depth_errors_feed_the_wrong_depth_around_the_true_one(self):
+        pool = Pool([fake_room(stereo=False)])
+        g = torch.Generator().manual_seed(0)
+        x, _, _ = dataset.augmented_batch(pool, 2, 1, g, noise_probability=0.0,
+                                          depth_error_probability=1.0)
+        depth = x[:, 3]
+        self.assertFalse(torch.allclose(depth, torch.full_like(depth, 3.0), atol=1e-3))
+        self.assertAlmostEqual(float(depth.median()), 3.0, delta=0.3)
+
+
 class ToneTest(unittest.TestCase):
     def test_filmic_curve_is_increasing_and_compresses_instead_of_clipping(self):
         x = torch.logspace(-3, 1.5, 200)

@@ -106,6 +106,8 @@ def main():
                    help="range of the filmic curve's middle, stops from middle grey")
     p.add_argument("--patch", type=float, default=0.0,
                    help="share of samples with a sun patch or shadow on a wall or the floor (dataset.light_patch)")
+    p.add_argument("--depth-errors", type=float, default=0.0,
+                   help="share of samples whose input depth gets stereo-like errors (dataset.stereo_errors)")
     p.add_argument("--tone-width", type=float, nargs=2, default=[1.5, 2.1], metavar=("LOW", "HIGH"),
                    help="range of the filmic curve's width, stops")
     args = p.parse_args()
@@ -154,7 +156,8 @@ def main():
                                                       tone_probability=args.tone,
                                                       tone_mid_range=args.tone_mid,
                                                       tone_width_range=args.tone_width,
-                                                      patch_probability=args.patch)
+                                                      patch_probability=args.patch,
+                                                      depth_error_probability=args.depth_errors)
         refl, normal = model(x)
         lr_loss = reflectance_loss(refl, refl_t)
         ln_loss = normal_loss(normal, normal_t)
