@@ -66,7 +66,7 @@ seconds=$(($(date +%s) - start))
 manifest=$work/result/manifest.json
 [ -f "$manifest" ] || fail "no $manifest"
 [ ! -e "$work/result.partial" ] || fail "$work/result.partial left behind"
-packaged_model=$root/usr/share/rig/models/rnnet-v5-int8.rnm
+packaged_model=$root/usr/share/rig/models/rnnet-v6-int8.rnm
 python3 - "$manifest" "$work/result" "$packaged_model" <<'PY' || fail "the output folder does not match its manifest"
 import hashlib, json, os, sys
 manifest, result, model = sys.argv[1:]

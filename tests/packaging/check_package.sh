@@ -60,8 +60,8 @@ expect_same() {
 }
 expect_file /usr/bin/rig
 [ -x "$root/usr/bin/rig" ] || fail "/usr/bin/rig is not executable"
-expect_same /usr/share/rig/models/rnnet-v5-int8.rnm "$source/models/rnnet-v5-int8.rnm"
-expect_same /usr/share/rig/models/rnnet-v5-float.rnm "$source/models/rnnet-v5-float.rnm"
+expect_same /usr/share/rig/models/rnnet-v6-int8.rnm "$source/models/rnnet-v6-int8.rnm"
+expect_same /usr/share/rig/models/rnnet-v6-float.rnm "$source/models/rnnet-v6-float.rnm"
 expect_same /usr/lib/udev/rules.d/60-rig.rules "$source/packaging/60-rig.rules"
 # Both Gear 360 USB IDs, as drivers/gear360/protocol.h has them.
 protocol=$source/drivers/gear360/protocol.h

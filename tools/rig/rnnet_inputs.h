@@ -8,8 +8,8 @@
 namespace rig::cli {
 
 // The shipped model files (models/ in the source tree).
-inline constexpr const char* kShippedInt8Model = "rnnet-v5-int8.rnm";
-inline constexpr const char* kShippedFloatModel = "rnnet-v5-float.rnm";
+inline constexpr const char* kShippedInt8Model = "rnnet-v6-int8.rnm";
+inline constexpr const char* kShippedFloatModel = "rnnet-v6-float.rnm";
 
 // Finds a shipped model file by name: beside the executable's install prefix
 // (<exe dir>/../share/rig/models), then in the source tree the binary was built from
