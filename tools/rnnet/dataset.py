@@ -166,12 +166,17 @@ def gaussian_blur(x, sigma):
     return F.conv2d(x, k.view(1, 1, -1, 1))
 
 
+def smooth_unit_noise(shape, sigma, generator):
+    """Gaussian noise of `shape` (n, 1, h, w) blurred by gaussian_blur(sigma), scaled to unit std."""
+    noise = gaussian_blur(torch.randn(shape, generator=generator), sigma)
+    return noise / torch.clamp(noise.std(), min=1e-6)
+
+
 def noisy_depth(depth, generator, max_relative=0.03):
     """The paper's depth augmentation: ground truth plus smoothed Gaussian noise (here relative
     to depth, blurred by a random 1-6 px Gaussian, std up to max_relative after blurring)."""
     sigma = float(torch.empty(1).uniform_(1.0, 6.0, generator=generator))
-    noise = gaussian_blur(torch.randn(depth.shape, generator=generator), sigma)
-    noise = noise / torch.clamp(noise.std(), min=1e-6)
+    noise = smooth_unit_noise(depth.shape, sigma, generator)
     amount = float(torch.empty(1).uniform_(0.0, max_relative, generator=generator))
     return depth * (1.0 + amount * noise)
 
@@ -185,8 +190,7 @@ def stereo_errors(depth, generator):
     truth sees through the glass, the stereo sees the frame). (1, H, W) -> (1, H, W)."""
     h, w = depth.shape[1:]
     sigma = uniform(2.0, 8.0, generator) * h / 256
-    noise = gaussian_blur(torch.randn((1, 1, h, w), generator=generator), sigma)[0]
-    noise = noise / torch.clamp(noise.std(), min=1e-6)
+    noise = smooth_unit_noise((1, 1, h, w), sigma, generator)[0]
     out = depth * torch.exp(uniform(0.02, 0.08, generator) * noise)
     for _ in range(int(torch.randint(1, 4, (1,), generator=generator))):
         rw = max(2, int(uniform(0.03, 0.2, generator) * w))
@@ -314,7 +318,7 @@ def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recol
     it, else from the decoded PNG); patch_probability: share of samples given a light_patch();
     depth_error_probability: share of samples whose input depth (true or stereo) gets
     stereo_errors() (they get no extra depth noise either)."""
-    rgbs, depths, normals, refls, stereo_flags = [], [], [], [], []
+    rgbs, depths, normals, refls, has_real_errors = [], [], [], [], []
     for _ in range(batch):
         i = pool.pick(generator)
         room = [None if t is None else t.float() for t in pool.rooms[i]]
@@ -324,10 +328,11 @@ def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recol
         use_stereo = stereo is not None and float(torch.rand(1, generator=generator)) < stereo_probability
         if use_stereo:
             depth = stereo
-        if depth_error_probability > 0 and float(torch.rand(1, generator=generator)) < depth_error_probability:
+        with_errors = depth_error_probability > 0 and \
+            float(torch.rand(1, generator=generator)) < depth_error_probability
+        if with_errors:
             depth = stereo_errors(depth, generator)
-            use_stereo = True  # the errors are the noise
-        stereo_flags.append(use_stereo)
+        has_real_errors.append(use_stereo or with_errors)  # these get no noisy_depth()
         if float(torch.rand(1, generator=generator)) < recolour_probability:
             linear, refl = recolour_linear(linear, refl, generator)
         if patch_probability > 0 and float(torch.rand(1, generator=generator)) < patch_probability:
@@ -351,6 +356,6 @@ def augmented_batch(pool, batch, factor, generator, noise_probability=0.8, recol
     rgb, depth, normal, refl = (torch.stack(t) for t in (rgbs, depths, normals, refls))
     rgb, depth, normal, refl = downsample(rgb, depth, normal, refl, factor)
     if float(torch.rand(1, generator=generator)) < noise_probability:
-        keep = torch.tensor(stereo_flags).view(-1, 1, 1, 1)
+        keep = torch.tensor(has_real_errors).view(-1, 1, 1, 1)
         depth = torch.where(keep, depth, noisy_depth(depth, generator))
     return make_input(rgb, depth), refl, normal
