@@ -33,6 +33,7 @@ if(RIG_BUILD_TESTS)
   enable_testing()
 endif()
 
+include(cmake/ShippedModels.cmake)
 add_subdirectory(pipeline)
 add_subdirectory(calibration)
 add_subdirectory(drivers)

@@ -9,7 +9,9 @@ set(rig_packaging_dir "${CMAKE_CURRENT_LIST_DIR}/../packaging")
 # yet still packages the rig tool and the models (the test then skips the unit checks).
 if(TARGET rigd)
   install(FILES "${rig_packaging_dir}/rigd.service" DESTINATION lib/systemd/system)
-  install(FILES "${rig_packaging_dir}/rigd.conf" DESTINATION /etc/rig)
+  # The model it names comes from cmake/ShippedModels.cmake.
+  configure_file("${rig_packaging_dir}/rigd.conf.in" "${CMAKE_BINARY_DIR}/packaging/rigd.conf" @ONLY)
+  install(FILES "${CMAKE_BINARY_DIR}/packaging/rigd.conf" DESTINATION /etc/rig)
   set(rig_conffiles "/etc/rig/rigd.conf\n")
 else()
   message(STATUS "packaging: no rigd target, the .deb has no daemon, unit or configuration")

@@ -66,7 +66,8 @@ seconds=$(($(date +%s) - start))
 manifest=$work/result/manifest.json
 [ -f "$manifest" ] || fail "no $manifest"
 [ ! -e "$work/result.partial" ] || fail "$work/result.partial left behind"
-packaged_model=$root/usr/share/rig/models/rnnet-v6-int8.rnm
+# The one int8 model the package ships (named in cmake/ShippedModels.cmake).
+packaged_model=$(ls "$root"/usr/share/rig/models/*-int8.rnm 2>/dev/null) || fail "no int8 model under /usr/share/rig/models in the package"
 python3 - "$manifest" "$work/result" "$packaged_model" <<'PY' || fail "the output folder does not match its manifest"
 import hashlib, json, os, sys
 manifest, result, model = sys.argv[1:]

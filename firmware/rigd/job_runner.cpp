@@ -21,7 +21,8 @@
 namespace rig::daemon {
 namespace {
 
-constexpr const char* kShippedModel = "rnnet-v6-int8.rnm";
+// From cmake/ShippedModels.cmake.
+constexpr const char* kShippedModel = RIG_SHIPPED_INT8_MODEL;
 
 cv::Mat decodeRgb(const std::string& bytes, const std::string& what) {
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));

@@ -18,5 +18,6 @@ set_tests_properties(package_install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200
 # The packaged rigd.conf against rigd's own parser and the unit (fast: label unit).
 if(TARGET rig_daemon)
   rig_add_test(packaging_config_test SOURCES default_config_test.cpp LIBS rig_daemon)
-  target_compile_definitions(packaging_config_test PRIVATE RIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(packaging_config_test PRIVATE RIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    RIG_PACKAGED_RIGD_CONF="${CMAKE_BINARY_DIR}/packaging/rigd.conf")
 endif()

@@ -60,8 +60,10 @@ expect_same() {
 }
 expect_file /usr/bin/rig
 [ -x "$root/usr/bin/rig" ] || fail "/usr/bin/rig is not executable"
-expect_same /usr/share/rig/models/rnnet-v6-int8.rnm "$source/models/rnnet-v6-int8.rnm"
-expect_same /usr/share/rig/models/rnnet-v6-float.rnm "$source/models/rnnet-v6-float.rnm"
+# Every model in models/ (the ones cmake/ShippedModels.cmake names: configure fails otherwise).
+for model in "$source"/models/*.rnm; do
+  expect_same "/usr/share/rig/models/$(basename "$model")" "$model"
+done
 expect_same /usr/lib/udev/rules.d/60-rig.rules "$source/packaging/60-rig.rules"
 # Both Gear 360 USB IDs, as drivers/gear360/protocol.h has them.
 protocol=$source/drivers/gear360/protocol.h
@@ -88,7 +90,7 @@ fi
 for exe in rigd rigctl; do
   [ -x "$root/usr/bin/$exe" ] || fail "/usr/bin/$exe is not in the package"
 done
-expect_same /etc/rig/rigd.conf "$source/packaging/rigd.conf"
+expect_same /etc/rig/rigd.conf "$build/packaging/rigd.conf"
 grep -qx /etc/rig/rigd.conf "$work/control/conffiles" || fail "/etc/rig/rigd.conf is not a conffile"
 unit=/usr/lib/systemd/system/rigd.service
 expect_same "$unit" "$source/packaging/rigd.service"

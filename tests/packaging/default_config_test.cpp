@@ -13,6 +13,8 @@
 namespace {
 
 const std::string kPackaging = std::string(RIG_SOURCE_DIR) + "/packaging";
+// packaging/rigd.conf.in as the build configured it (cmake/Packaging.cmake).
+const std::string kPackagedConf = RIG_PACKAGED_RIGD_CONF;
 
 std::string readText(const std::string& path) {
   std::ifstream in(path);
@@ -36,14 +38,14 @@ bool isUnder(const std::string& path, const std::string& folder) {
 }
 
 TEST(PackagedConfig, RigdAcceptsItForLiveCameras) {
-  const std::string path = kPackaging + "/rigd.conf";
+  const std::string path = kPackagedConf;
   const rig::daemon::DaemonConfig config = rig::daemon::loadConfig(path);
   EXPECT_NO_THROW(rig::daemon::requireLiveCameras(config, path));
   EXPECT_GE(config.buttonLine, 0) << "the packaged rig has a button";
 }
 
 TEST(PackagedConfig, WritablePathsAreTheUnitsDirectories) {
-  const rig::daemon::DaemonConfig config = rig::daemon::loadConfig(kPackaging + "/rigd.conf");
+  const rig::daemon::DaemonConfig config = rig::daemon::loadConfig(kPackagedConf);
   const std::string state = "/var/lib/" + unitValue("StateDirectory");
   const std::string runtime = "/run/" + unitValue("RuntimeDirectory");
   ASSERT_NE(state, "/var/lib/");
@@ -57,7 +59,7 @@ TEST(PackagedConfig, WritablePathsAreTheUnitsDirectories) {
 }
 
 TEST(PackagedConfig, ModelIsOneThePackageInstalls) {
-  const rig::daemon::DaemonConfig config = rig::daemon::loadConfig(kPackaging + "/rigd.conf");
+  const rig::daemon::DaemonConfig config = rig::daemon::loadConfig(kPackagedConf);
   const std::string installed = "/usr/share/rig/models/";
   ASSERT_EQ(config.model.rfind(installed, 0), 0u) << config.model;
   const std::string name = config.model.substr(installed.size());

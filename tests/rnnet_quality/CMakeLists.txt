@@ -3,15 +3,15 @@
 rig_add_test(rnnet_input_tests
   SOURCES depth_normals_test.cpp cli_test.cpp
   LIBS rig_rnnet rig_core nlohmann_json::nlohmann_json rig_test_support)
-target_compile_definitions(rnnet_input_tests PRIVATE RIG_MODELS_DIR="${CMAKE_SOURCE_DIR}/models"
+target_link_libraries(rnnet_input_tests PRIVATE rig_shipped_models)
+target_compile_definitions(rnnet_input_tests PRIVATE
   RIG_RNNET_QUALITY_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 rig_add_test(rnnet_shipped_quality_tests
   SOURCES shipped_quality_test.cpp
   LIBS rig_rnnet rig_eval rig_core
   LABELS slow)
-target_compile_definitions(rnnet_shipped_quality_tests PRIVATE
-  RIG_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+target_link_libraries(rnnet_shipped_quality_tests PRIVATE rig_shipped_models)
 
 # The training data's augmentations (tools/rnnet/test_dataset.py), checkpoint averaging and model import, label "training": only where
 # Python with torch is installed (the training tools' own dependency, not the firmware's).

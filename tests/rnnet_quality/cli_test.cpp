@@ -21,7 +21,7 @@ using rig::testing::RigRun;
 using rig::testing::runRig;
 
 const std::string kRig = rig::testing::rigBinary();
-const fs::path kInt8Model = fs::path(RIG_MODELS_DIR) / "rnnet-v6-int8.rnm";
+const fs::path kInt8Model = fs::path(RIG_MODELS_DIR) / RIG_SHIPPED_INT8_MODEL;
 
 class RnnetCli : public ::testing::Test {
  protected:

@@ -45,8 +45,8 @@ Scores score(const Model& model, const Scene& s) {
 }
 
 TEST(ShippedRnnet, Int8MatchesFloatAndBeatsBaselinesOnLrg360) {
-  const fs::path floatPath = kModels / "rnnet-v6-float.rnm",
-                 int8Path = kModels / "rnnet-v6-int8.rnm";
+  const fs::path floatPath = kModels / RIG_SHIPPED_FLOAT_MODEL,
+                 int8Path = kModels / RIG_SHIPPED_INT8_MODEL;
   if (!fs::exists(floatPath) || !fs::exists(int8Path))
     GTEST_SKIP() << "no shipped models in " << kModels;
   std::vector<Scene> scenes;

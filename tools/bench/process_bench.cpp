@@ -33,7 +33,7 @@ const Inputs& inputs() {
     i.capture.bottom = rig::readPng((dir / "down.png").string());
     i.capture.baseline = 0.2;
     i.model = std::make_unique<rig::rnnet::Model>(
-        rig::rnnet::Model::load(RIG_SOURCE_DIR "/models/rnnet-v6-int8.rnm"));
+        rig::rnnet::Model::load(RIG_MODELS_DIR "/" RIG_SHIPPED_INT8_MODEL));
     return i;
   }();
   return in;

@@ -23,7 +23,8 @@ int runRnnet(int argc, char** argv) {
       "Runs RN-Net on a top equirect image and its depth: writes reflectance.exr (linear RGB), "
       "reflectance.png (sRGB), normal.exr (unit camera-frame normals, x right, y down, z forward) "
       "and normal.png (the lrg360 encoding) into DIR. Without --model the shipped int8 model "
-      "(models/rnnet-v6-int8.rnm; with --float models/rnnet-v6-float.rnm) is used, found under "
+      "(models/" RIG_SHIPPED_INT8_MODEL "; with --float models/" RIG_SHIPPED_FLOAT_MODEL
+      ") is used, found under "
       "<exe>/../share/rig/models or the source tree the binary was built from.");
   options.required("top", "IMAGE", "top image: 8-bit sRGB PNG, or linear EXR")
       .required("depth", "EXR", "radial depth of the top image (one channel, metres)")

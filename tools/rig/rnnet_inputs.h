@@ -7,9 +7,9 @@
 
 namespace rig::cli {
 
-// The shipped model files (models/ in the source tree).
-inline constexpr const char* kShippedInt8Model = "rnnet-v6-int8.rnm";
-inline constexpr const char* kShippedFloatModel = "rnnet-v6-float.rnm";
+// The shipped model files (models/ in the source tree; names from cmake/ShippedModels.cmake).
+inline constexpr const char* kShippedInt8Model = RIG_SHIPPED_INT8_MODEL;
+inline constexpr const char* kShippedFloatModel = RIG_SHIPPED_FLOAT_MODEL;
 
 // Finds a shipped model file by name: beside the executable's install prefix
 // (<exe dir>/../share/rig/models), then in the source tree the binary was built from

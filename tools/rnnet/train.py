@@ -108,6 +108,9 @@ def main():
                    help="share of samples with a sun patch or shadow on a wall or the floor (dataset.light_patch)")
     p.add_argument("--depth-errors", type=float, default=0.0,
                    help="share of samples whose input depth gets stereo-like errors (dataset.stereo_errors)")
+    p.add_argument("--normal-weight", type=float, default=1.0,
+                   help="weight of the normal loss against the reflectance loss (a fine-tune aimed at "
+                        "reflectance can hold the normals where they were with a weight above 1)")
     p.add_argument("--tone-width", type=float, nargs=2, default=[1.5, 2.1], metavar=("LOW", "HIGH"),
                    help="range of the filmic curve's width, stops")
     args = p.parse_args()
@@ -161,7 +164,7 @@ def main():
         refl, normal = model(x)
         lr_loss = reflectance_loss(refl, refl_t)
         ln_loss = normal_loss(normal, normal_t)
-        loss = lr_loss + ln_loss
+        loss = lr_loss + args.normal_weight * ln_loss
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
