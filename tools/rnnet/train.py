@@ -109,8 +109,8 @@ def main():
     p.add_argument("--depth-errors", type=float, default=0.0,
                    help="share of samples whose input depth gets stereo-like errors (dataset.stereo_errors)")
     p.add_argument("--normal-weight", type=float, default=1.0,
-                   help="weight of the normal loss against the reflectance loss (a fine-tune aimed at "
-                        "reflectance can hold the normals where they were with a weight above 1)")
+                   help="weight of the normal loss against the reflectance loss (3 did not hold the "
+                        "lrg360 bedroom's normals in step 3k of docs/rnnet-training.md)")
     p.add_argument("--tone-width", type=float, nargs=2, default=[1.5, 2.1], metavar=("LOW", "HIGH"),
                    help="range of the filmic curve's width, stops")
     args = p.parse_args()
