@@ -96,6 +96,7 @@ class RoomPool:
         self.folders = []
         self.rooms = []
         self.root_of = []  # index into roots, per room
+        self.members = [[] for _ in self.roots]  # indices of each root's rooms, kept by refresh()
 
     def refresh(self):
         for root_index, root in enumerate(self.roots):
@@ -109,15 +110,14 @@ class RoomPool:
                 self.folders.append(folder)
                 self.rooms.append(tuple(None if t is None else t.half() for t in room))
                 self.root_of.append(root_index)
+                self.members[root_index].append(len(self.rooms) - 1)
         return len(self.rooms)
 
     def pick(self, generator):
         """Index of a room: uniform over rooms, or over the weighted roots' rooms."""
         if self.weights is None:
             return int(torch.randint(len(self.rooms), (1,), generator=generator))
-        members = [[] for _ in self.roots]
-        for i, r in enumerate(self.root_of):
-            members[r].append(i)
+        members = self.members
         weights = torch.tensor([w if members[r] else 0.0 for r, w in enumerate(self.weights)])
         if float(weights.sum()) <= 0:
             raise ValueError("no rooms yet in any folder with a positive weight")

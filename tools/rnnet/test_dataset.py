@@ -37,6 +37,8 @@ class Pool(dataset.RoomPool):
         super().__init__(list(roots), weights)
         self.rooms = [tuple(None if t is None else t.half() for t in r) for r in rooms]
         self.root_of = list(root_of) if root_of is not None else [0] * len(rooms)
+        for i, r in enumerate(self.root_of):
+            self.members[r].append(i)
 
 
 class WeightedSamplingTest(unittest.TestCase):

@@ -59,6 +59,14 @@ def normal_loss(pred, target):
     return -(pred * target).sum(dim=1).mean() + (gx - tx).abs().mean() + (gy - ty).abs().mean()
 
 
+def training_loss(refl, refl_t, normal, normal_t, normal_weight):
+    """(loss, reflectance loss, normal loss): the step's objective is the reflectance loss plus
+    normal_weight times the normal loss (--normal-weight)."""
+    lr_loss = reflectance_loss(refl, refl_t)
+    ln_loss = normal_loss(normal, normal_t)
+    return lr_loss + normal_weight * ln_loss, lr_loss, ln_loss
+
+
 def zero_heads(model):
     """Start from the bases exactly (normal from the depth, reflectance from the colour): the
     decoders' output convolutions start at zero (their gradients are not zero, so they learn)."""
@@ -162,9 +170,7 @@ def main():
                                                       patch_probability=args.patch,
                                                       depth_error_probability=args.depth_errors)
         refl, normal = model(x)
-        lr_loss = reflectance_loss(refl, refl_t)
-        ln_loss = normal_loss(normal, normal_t)
-        loss = lr_loss + args.normal_weight * ln_loss
+        loss, lr_loss, ln_loss = training_loss(refl, refl_t, normal, normal_t, args.normal_weight)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
