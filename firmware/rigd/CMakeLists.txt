@@ -17,7 +17,7 @@ add_library(rig_daemon STATIC
 target_link_libraries(rig_daemon PUBLIC rig_core rig_drivers rig_drivers_fake rig_storage
   rig_process rig_calibration nlohmann_json::nlohmann_json opencv_photo Threads::Threads
   PRIVATE PkgConfig::LIBSYSTEMD)
-target_link_libraries(rig_daemon PRIVATE rig_shipped_models)
+target_link_libraries(rig_daemon PRIVATE rig_rnnet_shipped)
 
 # The real hardware, kept apart so the tests link only the fakes.
 add_library(rig_daemon_live STATIC live_rig.cpp)

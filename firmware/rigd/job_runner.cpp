@@ -17,12 +17,10 @@
 #include "pipeline/process/process.h"
 #include "pipeline/process/result_writer.h"
 #include "pipeline/rnnet/model.h"
+#include "pipeline/rnnet/shipped_model.h"
 
 namespace rig::daemon {
 namespace {
-
-// From cmake/ShippedModels.cmake.
-constexpr const char* kShippedModel = RIG_SHIPPED_INT8_MODEL;
 
 cv::Mat decodeRgb(const std::string& bytes, const std::string& what) {
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
@@ -54,20 +52,7 @@ cv::Mat toProcessingSize(const cv::Mat& image, int height) {
 std::string resolveModelPath(const std::string& configured) {
   if (configured == "none") return "";
   if (!configured.empty()) return configured;
-  std::vector<std::filesystem::path> places;
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) places.push_back(exe.parent_path() / ".." / "share" / "rig" / "models" / kShippedModel);
-#ifdef RIG_MODELS_DIR
-  places.push_back(std::filesystem::path(RIG_MODELS_DIR) / kShippedModel);
-#endif
-  std::string tried;
-  for (const auto& p : places) {
-    if (std::filesystem::is_regular_file(p, ec)) return p.lexically_normal().string();
-    tried += (tried.empty() ? "" : ", ") + p.lexically_normal().string();
-  }
-  throw rig::Error("process.model: shipped model " + std::string(kShippedModel) +
-                   " not found (tried " + tried + ")");
+  return rnnet::findShippedModel(rnnet::kShippedInt8Model, "process.model");
 }
 
 JobRunner::JobRunner(LockedStore& store, JobSettings settings,

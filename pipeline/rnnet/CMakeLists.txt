@@ -28,3 +28,8 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
   set_source_files_properties(kernel_neon_dot.cpp PROPERTIES COMPILE_OPTIONS "-march=armv8.2-a+dotprod")
 endif()
 target_link_libraries(rig_rnnet PUBLIC rig_core Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+
+# rig_rnnet_shipped: finding the shipped model files (named in cmake/ShippedModels.cmake) at run
+# time; rig, rigd and the benchmarks share it.
+add_library(rig_rnnet_shipped shipped_model.cpp)
+target_link_libraries(rig_rnnet_shipped PUBLIC rig_shipped_models PRIVATE rig_core)

@@ -152,4 +152,39 @@ TEST_F(RnnetCli, MissingTopIsOneErrorLine) {
   EXPECT_NE(run.output.find("absent.png"), std::string::npos) << run.output;
 }
 
+// The net runs at --net-height rows (default: the training size, 256, as in `rig process`) and
+// its outputs come back at the input's size; a height at or above the input's runs at that size.
+TEST_F(RnnetCli, NetHeightRunsTheNetSmallerAndEnlargesItsOutputs) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  cv::Mat top(256, 512, CV_8UC3), depth(256, 512, CV_32F, cv::Scalar(2.0f));
+  for (int y = 0; y < top.rows; ++y)
+    for (int x = 0; x < top.cols; ++x)
+      top.at<cv::Vec3b>(y, x) = cv::Vec3b((x / 2) % 256, y, (x / 16) % 2 ? 200 : 40);
+  rig::writePng(in("top256.png"), top);
+  rig::writeExr(in("depth256.exr"), depth);
+  const auto rnnet = [&](const std::string& extra, const std::string& out) {
+    const RigRun run = runRig("rnnet --top " + in("top256.png") + " --depth " + in("depth256.exr") +
+                              " --threads 1" + extra + " --out " + in(out));
+    EXPECT_EQ(run.exitCode, 0) << run.output;
+    return rig::readExr(in(out + "/reflectance.exr"));
+  };
+  const cv::Mat byDefault = rnnet("", "default");
+  const cv::Mat fullSize = rnnet(" --net-height 0", "full");
+  const cv::Mat half = rnnet(" --net-height 128", "half");
+  ASSERT_FALSE(byDefault.empty() || fullSize.empty() || half.empty());
+  EXPECT_EQ(half.size(), cv::Size(512, 256));
+  EXPECT_EQ(cv::norm(byDefault, fullSize, cv::NORM_INF), 0.0);  // 256 rows is the input's size
+  EXPECT_GT(cv::norm(half, fullSize, cv::NORM_INF), 1e-3);
+}
+
+TEST_F(RnnetCli, NetHeightTheModelCannotRunIsOneErrorLine) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
+                            " --net-height 100 --out " + in("out"));
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
+  EXPECT_NE(run.output.find("--net-height 100"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(in("out")));
+}
+
 }  // namespace

@@ -19,5 +19,5 @@ rig_add_benchmark(shading_bench SOURCES shading_bench.cpp LIBS rig_shading rig_r
 rig_add_benchmark(process_bench SOURCES process_bench.cpp LIBS rig_process)
 rig_add_benchmark(color_bench SOURCES color_bench.cpp LIBS rig_core)
 rig_add_benchmark(normals_bench SOURCES normals_bench.cpp LIBS rig_normals rig_core)
-target_link_libraries(process_bench PRIVATE rig_shipped_models)
+target_link_libraries(process_bench PRIVATE rig_rnnet_shipped)
 rig_add_benchmark(storage_bench SOURCES storage_bench.cpp LIBS rig_storage)

@@ -15,6 +15,7 @@
 #include "pipeline/process/process.h"
 #include "pipeline/process/result_writer.h"
 #include "pipeline/rnnet/model.h"
+#include "pipeline/rnnet/shipped_model.h"
 
 namespace {
 
@@ -32,8 +33,8 @@ const Inputs& inputs() {
     i.capture.top = rig::readPng((dir / "up.png").string());
     i.capture.bottom = rig::readPng((dir / "down.png").string());
     i.capture.baseline = 0.2;
-    i.model = std::make_unique<rig::rnnet::Model>(
-        rig::rnnet::Model::load(RIG_MODELS_DIR "/" RIG_SHIPPED_INT8_MODEL));
+    i.model = std::make_unique<rig::rnnet::Model>(rig::rnnet::Model::load(
+        rig::rnnet::findShippedModel(rig::rnnet::kShippedInt8Model, "process_bench")));
     return i;
   }();
   return in;

@@ -16,7 +16,7 @@ target_sources(rig PRIVATE cmd_cameras.cpp cmd_capture.cpp cmd_record.cpp cmd_re
 target_link_libraries(rig PRIVATE rig_drivers_fake rig_drivers_v4l2 rig_drivers_recording rig_drivers_usb rig_drivers_gear360 rig_drivers_hevc rig_drivers_live nlohmann_json::nlohmann_json)
 target_sources(rig PRIVATE cmd_rnnet.cpp cmd_rnnet_quantize.cpp rnnet_inputs.cpp)
 target_link_libraries(rig PRIVATE rig_rnnet nlohmann_json::nlohmann_json)
-target_link_libraries(rig PRIVATE rig_shipped_models)
+target_link_libraries(rig PRIVATE rig_rnnet_shipped)
 target_sources(rig PRIVATE cmd_process.cpp)
 target_link_libraries(rig PRIVATE rig_process)
 target_compile_definitions(rig PRIVATE RIG_VERSION="${PROJECT_VERSION}")

@@ -14,9 +14,9 @@
 #include "pipeline/process/process.h"
 #include "pipeline/process/result_writer.h"
 #include "pipeline/rnnet/model.h"
+#include "pipeline/rnnet/shipped_model.h"
 #include "tools/cli/options.h"
 #include "tools/rig/command.h"
-#include "tools/rig/rnnet_inputs.h"
 
 namespace {
 
@@ -224,7 +224,9 @@ int runProcess(int argc, char** argv) {
   std::optional<rig::rnnet::Model> model;
   std::string modelPath = options.has("model") ? options.text("model") : "";
   if (modelPath != "none") {
-    if (modelPath.empty()) modelPath = rig::cli::findShippedModel(rig::cli::kShippedInt8Model);
+    if (modelPath.empty())
+      modelPath =
+          rig::rnnet::findShippedModel(rig::rnnet::kShippedInt8Model, "process", "pass --model");
     model.emplace(rig::rnnet::Model::load(modelPath));
     if (capture.top.rows % model->inputDivisor() != 0) {
       throw rig::Error(options.text("top") + ": height " + std::to_string(capture.top.rows) +

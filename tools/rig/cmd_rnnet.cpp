@@ -8,9 +8,12 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/core/normal_codec.h"
+#include "pipeline/process/process.h"
 #include "pipeline/rnnet/depth_normals.h"
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/run_mirrored.h"
+#include "pipeline/rnnet/run_scaled.h"
+#include "pipeline/rnnet/shipped_model.h"
 #include "tools/cli/options.h"
 #include "tools/rig/command.h"
 #include "tools/rig/rnnet_inputs.h"
@@ -33,16 +36,24 @@ int runRnnet(int argc, char** argv) {
       .flag("mirror",
             "average with a run on the left-right mirrored panorama, as `rig process` does by "
             "default (twice the time, slightly better)")
+      .value("net-height", "H",
+             "run the net at H x 2H, the size the shipped nets were trained at, and enlarge its "
+             "outputs to the input's size, as `rig process` does; 0 = at the input's size "
+             "(a larger H does too)",
+             std::to_string(rig::process::ProcessOptions().netHeight))
       .value("threads", "N", "worker threads", "2")
       .required("out", "DIR", "output folder (written as DIR.partial, then moved into place)");
   if (!options.parse(argc, argv)) return 0;
   const long threads = options.integer("threads");
   if (threads < 1 || threads > 256) throw rig::cli::UsageError("--threads must be 1..256");
+  const long netHeight = options.integer("net-height");
+  if (netHeight < 0 || netHeight > 8192) throw rig::cli::UsageError("--net-height must be 0..8192");
   const std::string modelPath =
       options.has("model")
           ? options.text("model")
-          : rig::cli::findShippedModel(options.flagSet("float") ? rig::cli::kShippedFloatModel
-                                                                : rig::cli::kShippedInt8Model);
+          : rig::rnnet::findShippedModel(options.flagSet("float") ? rig::rnnet::kShippedFloatModel
+                                                                  : rig::rnnet::kShippedInt8Model,
+                                         "rnnet", "pass --model");
   const rig::rnnet::Model model = rig::rnnet::Model::load(modelPath);
   const rig::cli::RnnetInputs in =
       rig::cli::loadRnnetInputs(options.text("top"), options.text("depth"));
@@ -51,15 +62,21 @@ int runRnnet(int argc, char** argv) {
     throw rig::Error(options.text("top") + ": size " + std::to_string(in.srgb.cols) + "x" +
                      std::to_string(in.srgb.rows) + " must have W = 2H with H divisible by " +
                      std::to_string(divisor) + " for " + modelPath);
+  if (netHeight % divisor != 0)
+    throw rig::Error("--net-height " + std::to_string(netHeight) + " is not a multiple of " +
+                     std::to_string(divisor) + ", which " + modelPath + " needs");
+  // Why not the input's size by default: at 512 rows every object covers twice the pixels the
+  // net saw in training (pipeline/rnnet/run_scaled.h); on rig synth's held-out rooms at 512x1024
+  // the shipped net's reflectance sMSE is 2-3x worse run at 512 than at 256 (docs step 3m).
+  const int runHeight = netHeight > 0 && netHeight < in.srgb.rows ? static_cast<int>(netHeight) : 0;
 
   const auto start = std::chrono::steady_clock::now();
   rig::rnnet::RunOptions run;
   run.threads = static_cast<int>(threads);
   const bool mirror = options.flagSet("mirror");
-  // Height 0: the net runs at the input's own size, as without --mirror.
   const rig::rnnet::Prediction prediction =
-      mirror ? rig::rnnet::runMirrorAveraged(model, in.srgb, in.depth, run, 0)
-             : model.run(in.srgb, in.depth, run);
+      mirror ? rig::rnnet::runMirrorAveraged(model, in.srgb, in.depth, run, runHeight)
+             : rig::rnnet::runAtHeight(model, in.srgb, in.depth, run, runHeight);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -73,7 +90,10 @@ int runRnnet(int argc, char** argv) {
   });
   std::cout << "rig rnnet: wrote " << outDir << " (" << (model.isInt8() ? "int8" : "float")
             << " model " << modelPath << (mirror ? ", mirror-averaged" : "") << ", " << in.srgb.cols
-            << "x" << in.srgb.rows << ", " << seconds << " s)\n";
+            << "x" << in.srgb.rows << ", net at "
+            << (runHeight > 0 ? std::to_string(2 * runHeight) + "x" + std::to_string(runHeight)
+                              : std::string("that size"))
+            << ", " << seconds << " s)\n";
   return 0;
 }
 

@@ -1,8 +1,7 @@
-// Locating the shipped RN-Net model and loading a top image + depth as the network input.
+// Loading a top image + depth as the network input.
 #include "tools/rig/rnnet_inputs.h"
 
 #include <algorithm>
-#include <filesystem>
 
 #include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
@@ -12,34 +11,12 @@ namespace rig::cli {
 
 namespace {
 
-std::filesystem::path executableDir() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::filesystem::path() : exe.parent_path();
-}
-
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
-
-std::string findShippedModel(const std::string& name) {
-  std::vector<std::filesystem::path> places;
-  const auto exeDir = executableDir();
-  if (!exeDir.empty()) places.push_back(exeDir / ".." / "share" / "rig" / "models" / name);
-#ifdef RIG_MODELS_DIR
-  places.push_back(std::filesystem::path(RIG_MODELS_DIR) / name);
-#endif
-  std::string tried;
-  for (const auto& p : places) {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(p, ec)) return p.lexically_normal().string();
-    tried += (tried.empty() ? "" : ", ") + p.lexically_normal().string();
-  }
-  throw Error("rnnet: shipped model " + name + " not found (tried " + tried + "); pass --model");
-}
 
 RnnetInputs loadRnnetInputs(const std::string& topPath, const std::string& depthPath) {
   RnnetInputs in;

@@ -1,4 +1,4 @@
-// Shared by `rig rnnet` and `rig rnnet-quantize`: the shipped model's location and input loading.
+// Shared by `rig rnnet` and `rig rnnet-quantize`: loading a top image + depth as the net's input.
 #pragma once
 
 #include <string>
@@ -6,15 +6,6 @@
 #include <opencv2/core.hpp>
 
 namespace rig::cli {
-
-// The shipped model files (models/ in the source tree; names from cmake/ShippedModels.cmake).
-inline constexpr const char* kShippedInt8Model = RIG_SHIPPED_INT8_MODEL;
-inline constexpr const char* kShippedFloatModel = RIG_SHIPPED_FLOAT_MODEL;
-
-// Finds a shipped model file by name: beside the executable's install prefix
-// (<exe dir>/../share/rig/models), then in the source tree the binary was built from
-// (RIG_MODELS_DIR, a compile definition). Throws rig::Error listing the places tried.
-std::string findShippedModel(const std::string& name);
 
 struct RnnetInputs {
   cv::Mat srgb;   // CV_32FC3, sRGB-encoded RGB in [0, 1] (what the shipped nets take)
