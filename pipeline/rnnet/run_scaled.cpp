@@ -46,9 +46,13 @@ cv::Mat enlargeNormals(const cv::Mat& normal, const cv::Size& size) {
   return resizeNormals(normal, size, cv::INTER_LINEAR);
 }
 
+int effectiveRunHeight(int height, int inputRows) {
+  return height > 0 && height < inputRows ? height : 0;
+}
+
 Prediction runAtHeight(const Model& model, const cv::Mat& rgb, const cv::Mat& depth,
                        const RunOptions& options, int height) {
-  if (height <= 0 || height >= rgb.rows) return model.run(rgb, depth, options);
+  if (effectiveRunHeight(height, rgb.rows) == 0) return model.run(rgb, depth, options);
   if (height % model.inputDivisor() != 0) {
     throw Error("rnnet: cannot run at height " + std::to_string(height) +
                 ": it must be a multiple of " + std::to_string(model.inputDivisor()));

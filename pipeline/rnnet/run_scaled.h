@@ -18,6 +18,10 @@ namespace rig::rnnet {
 Prediction runAtHeight(const Model& model, const cv::Mat& rgb, const cv::Mat& depth,
                        const RunOptions& options, int height);
 
+// The height runAtHeight runs the net at for an input of `inputRows` rows: `height`, or 0 (the
+// input's own size) when `height` <= 0 or not below `inputRows`.
+int effectiveRunHeight(int height, int inputRows);
+
 // The reductions runAtHeight uses, exposed for tests.
 cv::Mat reduceDepth(const cv::Mat& depth, const cv::Size& size);
 cv::Mat enlargeNormals(const cv::Mat& normal, const cv::Size& size);

@@ -88,6 +88,16 @@ TEST_F(RunAtHeight, HeightZeroOrNotBelowTheInputRunsAtTheInputSize) {
   }
 }
 
+// The rule callers report (rig rnnet prints the size the net ran at) is the one runAtHeight uses.
+TEST(EffectiveRunHeight, IsTheHeightOnlyBelowTheInputsRows) {
+  EXPECT_EQ(effectiveRunHeight(256, 512), 256);
+  EXPECT_EQ(effectiveRunHeight(128, 256), 128);
+  EXPECT_EQ(effectiveRunHeight(256, 256), 0);
+  EXPECT_EQ(effectiveRunHeight(512, 256), 0);
+  EXPECT_EQ(effectiveRunHeight(0, 512), 0);
+  EXPECT_EQ(effectiveRunHeight(-1, 512), 0);
+}
+
 TEST_F(RunAtHeight, AHeightTheNetCannotTakeIsOneClearError) {
   cv::Mat rgb, depth;
   input(256, 512, rgb, depth);

@@ -68,7 +68,7 @@ int runRnnet(int argc, char** argv) {
   // Why not the input's size by default: at 512 rows every object covers twice the pixels the
   // net saw in training (pipeline/rnnet/run_scaled.h); on rig synth's held-out rooms at 512x1024
   // the shipped net's reflectance sMSE is 2-3x worse run at 512 than at 256 (docs step 3m).
-  const int runHeight = netHeight > 0 && netHeight < in.srgb.rows ? static_cast<int>(netHeight) : 0;
+  const int runHeight = rig::rnnet::effectiveRunHeight(static_cast<int>(netHeight), in.srgb.rows);
 
   const auto start = std::chrono::steady_clock::now();
   rig::rnnet::RunOptions run;
