@@ -20,8 +20,6 @@ using rig::testing::RigRun;
 using rig::testing::runRig;
 const std::string kRig = rig::testing::rigBinary();
 
-using rig::testing::lineCount;
-
 class LightCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -77,9 +75,7 @@ TEST_F(LightCli, LightRejectsBadInputWithOneLine) {
   };
   for (const Case& c : cases) {
     const RigRun run = runRig("light " + c.arguments);
-    EXPECT_EQ(run.exitCode, c.exitCode) << c.arguments << "\n" << run.output;
-    EXPECT_EQ(lineCount(run.output), 1u) << run.output;
-    EXPECT_NE(run.output.find(c.mentions), std::string::npos) << run.output;
+    EXPECT_TRUE(rig::testing::isOneLineRefusal(run, c.exitCode, c.mentions)) << c.arguments;
     EXPECT_FALSE(fs::exists(path("map.exr"))) << "left an output behind: " << c.arguments;
   }
 }
@@ -115,9 +111,7 @@ TEST_F(LightCli, InsertRejectsBadInputWithOneLine) {
   };
   for (const Case& c : cases) {
     const RigRun run = runRig("insert " + c.arguments);
-    EXPECT_EQ(run.exitCode, c.exitCode) << c.arguments << "\n" << run.output;
-    EXPECT_EQ(lineCount(run.output), 1u) << run.output;
-    EXPECT_NE(run.output.find(c.mentions), std::string::npos) << run.output;
+    EXPECT_TRUE(rig::testing::isOneLineRefusal(run, c.exitCode, c.mentions)) << c.arguments;
     EXPECT_FALSE(fs::exists(path("composite.png"))) << "left an output behind: " << c.arguments;
   }
 }

@@ -64,9 +64,7 @@ TEST_F(ProcessCli, WritesACompleteFolderWhoseChecksumsVerify) {
   // A second run into the same folder is refused unless asked to overwrite.
   const auto again =
       runRig("process " + pairArgs() + " --model none --quiet --out " + out.string());
-  EXPECT_EQ(again.exitCode, 1);
-  EXPECT_EQ(lineCount(again.output), 1u) << again.output;
-  EXPECT_NE(again.output.find("already exists"), std::string::npos);
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(again, 1, "already exists"));
   const auto overwrite =
       runRig("process " + pairArgs() + " --model none --quiet --overwrite --out " + out.string());
   EXPECT_EQ(overwrite.exitCode, 0) << overwrite.output;
@@ -100,27 +98,21 @@ TEST_F(ProcessCli, BadInputGivesOneLineAndNoFolder) {
   rig::writePng(smallPath, small);
   auto run = runRig("process --top " + room("top.png") + " --bottom " + smallPath +
                     " --baseline 0.2 --model none --out " + out.string());
-  EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(lineCount(run.output), 1u) << run.output;
-  EXPECT_NE(run.output.find("small.png"), std::string::npos) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "small.png"));
   // A bad number, a missing file, a model file that does not load.
   run = runRig("process " + pairArgs() + " --baseline -1 --model none --out " + out.string());
-  EXPECT_EQ(run.exitCode, 2) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--baseline"));
   run = runRig("process " + pairArgs() + " --net-mirror maybe --out " + out.string());
-  EXPECT_EQ(run.exitCode, 2) << run.output;
-  EXPECT_EQ(lineCount(run.output), 1u) << run.output;
-  EXPECT_NE(run.output.find("--net-mirror"), std::string::npos) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--net-mirror"));
   run = runRig("process --top " + room("nope.png") + " --bottom " + room("bottom.png") +
                " --baseline 0.2 --model none --out " + out.string());
-  EXPECT_EQ(run.exitCode, 1);
-  EXPECT_NE(run.output.find("nope.png"), std::string::npos) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "nope.png"));
   run =
       runRig("process " + pairArgs() + " --model " + room("scene.json") + " --out " + out.string());
-  EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(lineCount(run.output), 1u) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "scene.json"));
   // An output folder that cannot be created.
   run = runRig("process " + pairArgs() + " --model none --quiet --out /proc/rig-results");
-  EXPECT_EQ(run.exitCode, 1) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "/proc/rig-results"));
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
 }

@@ -102,9 +102,7 @@ TEST_F(RnnetCli, OutputFolderIsWrittenWholeOrNotAtAll) {
   std::ofstream(in("blocked")) << "a file where the folder should go";
   const RigRun blocked = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
                                 " --threads 1 --out " + in("blocked"));
-  EXPECT_EQ(blocked.exitCode, 1);
-  EXPECT_EQ(rig::testing::lineCount(blocked.output), 1u) << blocked.output;
-  EXPECT_NE(blocked.output.find("blocked"), std::string::npos) << blocked.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(blocked, 1, "blocked"));
   EXPECT_FALSE(fs::exists(in("blocked.partial")));
   fs::create_directories(in("kept"));
   std::ofstream(in("kept/notes.txt")) << "mine";
@@ -119,9 +117,7 @@ TEST_F(RnnetCli, OutputFolderIsWrittenWholeOrNotAtAll) {
 TEST_F(RnnetCli, MissingModelIsOneErrorLine) {
   const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
                             " --model " + in("none.rnm") + " --out " + in("out"));
-  EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
-  EXPECT_NE(run.output.find("none.rnm"), std::string::npos) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "none.rnm"));
   EXPECT_FALSE(fs::exists(in("out")));
 }
 
@@ -129,27 +125,21 @@ TEST_F(RnnetCli, CorruptModelIsOneErrorLine) {
   std::ofstream(in("bad.rnm")) << "this is not a model file, just some text";
   const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
                             " --model " + in("bad.rnm") + " --out " + in("out"));
-  EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
-  EXPECT_NE(run.output.find("bad.rnm"), std::string::npos) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "bad.rnm"));
 }
 
 TEST_F(RnnetCli, SizeMismatchIsOneErrorLine) {
   if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
   const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("small_depth.exr") +
                             " --out " + in("out"));
-  EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
-  EXPECT_NE(run.output.find("small_depth.exr"), std::string::npos) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "small_depth.exr"));
 }
 
 TEST_F(RnnetCli, MissingTopIsOneErrorLine) {
   if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
   const RigRun run = runRig("rnnet --top " + in("absent.png") + " --depth " + in("depth.exr") +
                             " --out " + in("out"));
-  EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
-  EXPECT_NE(run.output.find("absent.png"), std::string::npos) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "absent.png"));
 }
 
 // The net runs at --net-height rows (default: the training size, 256, as in `rig process`) and
@@ -177,13 +167,35 @@ TEST_F(RnnetCli, NetHeightRunsTheNetSmallerAndEnlargesItsOutputs) {
   EXPECT_GT(cv::norm(half, fullSize, cv::NORM_INF), 1e-3);
 }
 
+// On a 512x1024 input, the default is the training size: the same outputs as --net-height 256,
+// at the input's size, and the summary line says where the net ran.
+TEST_F(RnnetCli, NetHeightDefaultsTo256OnALargerInput) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  cv::Mat top(512, 1024, CV_8UC3), depth(512, 1024, CV_32F, cv::Scalar(3.0f));
+  for (int y = 0; y < top.rows; ++y)
+    for (int x = 0; x < top.cols; ++x)
+      top.at<cv::Vec3b>(y, x) = cv::Vec3b((x / 4) % 256, y / 2, (x / 32) % 2 ? 210 : 30);
+  rig::writePng(in("top512.png"), top);
+  rig::writeExr(in("depth512.exr"), depth);
+  const auto rnnet = [&](const std::string& extra, const std::string& out) {
+    const RigRun run = runRig("rnnet --top " + in("top512.png") + " --depth " + in("depth512.exr") +
+                              " --threads 2" + extra + " --out " + in(out));
+    EXPECT_EQ(run.exitCode, 0) << run.output;
+    EXPECT_NE(run.output.find("net at 512x256"), std::string::npos) << run.output;
+    return rig::readExr(in(out + "/reflectance.exr"));
+  };
+  const cv::Mat byDefault = rnnet("", "default");
+  const cv::Mat at256 = rnnet(" --net-height 256", "at256");
+  ASSERT_FALSE(byDefault.empty() || at256.empty());
+  EXPECT_EQ(byDefault.size(), cv::Size(1024, 512));
+  EXPECT_EQ(cv::norm(byDefault, at256, cv::NORM_INF), 0.0);
+}
+
 TEST_F(RnnetCli, NetHeightTheModelCannotRunIsOneErrorLine) {
   if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
   const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
                             " --net-height 100 --out " + in("out"));
-  EXPECT_EQ(run.exitCode, 1);
-  EXPECT_EQ(rig::testing::lineCount(run.output), 1u) << run.output;
-  EXPECT_NE(run.output.find("--net-height 100"), std::string::npos) << run.output;
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "--net-height 100"));
   EXPECT_FALSE(fs::exists(in("out")));
 }
 

@@ -1,6 +1,7 @@
 # rig_test_support: helpers shared by test suites (starting programs of this build, `rig`).
 add_library(rig_test_support program_launcher.cpp rig_cli.cpp)
 target_compile_definitions(rig_test_support PRIVATE RIG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_link_libraries(rig_test_support PUBLIC GTest::gtest)
 # A cross-built test runs under the emulator, and so must every program it starts.
 if(CMAKE_CROSSCOMPILING_EMULATOR)
   foreach(word IN LISTS CMAKE_CROSSCOMPILING_EMULATOR)

@@ -33,4 +33,19 @@ size_t lineCount(const std::string& text) {
   return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
+::testing::AssertionResult isOneLineRefusal(const RigRun& run, int exitCode,
+                                            const std::string& naming) {
+  if (run.exitCode != exitCode)
+    return ::testing::AssertionFailure()
+           << "exit code " << run.exitCode << ", not " << exitCode << "; output:\n"
+           << run.output;
+  if (lineCount(run.output) != 1)
+    return ::testing::AssertionFailure() << lineCount(run.output) << " lines of output, not one:\n"
+                                         << run.output;
+  if (run.output.find(naming) == std::string::npos)
+    return ::testing::AssertionFailure()
+           << "the error does not name '" << naming << "': " << run.output;
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace rig::testing
