@@ -239,6 +239,7 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   result.reflectanceRefined = refined.reflectance;
   result.shadingRefined = refined.shading;
   result.refineEnergy = refined.energy;
+  result.refineDataShare = refined.dataShare;
   end("refine");
 
   begin("lighting");

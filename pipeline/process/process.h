@@ -100,6 +100,7 @@ struct ProcessResult {
   std::vector<ProbeResult> probes;
   std::vector<StageTime> times;
   std::vector<double> refineEnergy;
+  double refineDataShare = 0;  // share of pixels the refinement's data term kept
   shading::ShadingStats shadingStats;
   std::string normalSource;        // "rnnet int8", "rnnet float" or "depth"
   double manhattanShare = 0;       // share of pixels snapped onto an axis (0 when not snapping)

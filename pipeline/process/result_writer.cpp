@@ -70,6 +70,7 @@ nlohmann::json qualityIndicators(const ProcessResult& result) {
   if (!result.refineEnergy.empty()) {
     q["refine_energy_start"] = result.refineEnergy.front();
     q["refine_energy_end"] = result.refineEnergy.back();
+    q["refine_data_share"] = result.refineDataShare;
   }
   return q;
 }

@@ -415,6 +415,19 @@ void requireInputs(const cv::Mat& image, const cv::Mat& r0, const cv::Mat& s0) {
   check(s0, "initial shading");
 }
 
+// Takes out of the data term the pixels brighter (max channel) than `clip` x the start's
+// prediction R0.S0 there (both in the normalised units, s = 1).
+void leaveOutUnexplained(const std::vector<Channel>& channels, float clip, Plane& weight) {
+  for (size_t i = 0; i < weight.size(); ++i) {
+    float image = 0.f, predicted = 0.f;
+    for (const Channel& ch : channels) {
+      image = std::max(image, ch.image[i]);
+      predicted = std::max(predicted, ch.r0[i] * ch.s0[i]);
+    }
+    if (image > clip * predicted) weight[i] = 0.f;
+  }
+}
+
 }  // namespace
 
 RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
@@ -424,6 +437,9 @@ RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
     throw Error("refinement: weights must be >= 0 and the pull > 0");
   }
   if (!(options.tvStepBalance > 0)) throw Error("refinement: tv step balance must be positive");
+  if (!(options.unexplainedClip == 0.f || options.unexplainedClip >= 1.f)) {
+    throw Error("refinement: the unexplained-light clip must be 0 (off) or >= 1");
+  }
   Grid g{image.cols, image.rows, std::max(1, options.threads)};
   cv::Mat clean;
   cv::patchNaNs(clean = image.clone(), 0.0);
@@ -479,10 +495,13 @@ RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
     for (float& x : ch.s0) x = static_cast<float>(x * s0Scale);
     ch.s = ch.s0;
   }
+  if (options.unexplainedClip > 0.f) leaveOutUnexplained(channels, options.unexplainedClip, weight);
 
   RefineResult result;
   const double scale = solve(g, channels, options, options.coarseLevels, &result.energy);
   result.scale = scale;
+  result.dataShare = static_cast<double>(std::count(weight.begin(), weight.end(), 1.f)) /
+                     static_cast<double>(weight.size());
   result.reflectance.create(image.size(), CV_32FC3);
   result.shading.create(image.size(), CV_32FC3);
   const float toImage = static_cast<float>(scale / imageScale);

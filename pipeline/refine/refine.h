@@ -40,6 +40,12 @@ struct RefineOptions {
   // which R.S cannot explain: they are left out of the data term (their R and S follow the
   // priors).
   float brightClip = 8.f;
+  // Pixels whose image (max channel) is more than unexplainedClip x what the start R0.S0
+  // predicts there carry light the Lambertian model of the start has no place for: a glossy
+  // floor's mirror image of a bright window, a sun patch the light model does not know. They
+  // leave the data term too, so their R and S follow the priors (TV and the pull towards the
+  // start) instead of taking that light as paint. 0 = off (pipeline/refine/README.md).
+  float unexplainedClip = 0.f;
   float tvStepBalance = 1.f;  // primal step 1/(4c), dual step c/2 (tau sigma |K|^2 <= 1)
   int threads = 2;
 };
@@ -49,6 +55,7 @@ struct RefineResult {
   cv::Mat shading;             // CV_32FC3 in the image's units: image ~ reflectance . shading
   double scale = 1;            // s of the normalised problem
   std::vector<double> energy;  // energy[0] at the start, then after each outer iteration
+  double dataShare = 1;        // share of the pixels in the data term (not clipped as too bright)
 };
 
 // image: CV_32FC3 linear RGB; reflectance0, shading0: CV_32FC3 of the same size (shading0 in

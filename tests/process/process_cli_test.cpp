@@ -58,6 +58,9 @@ TEST_F(ProcessCli, WritesACompleteFolderWhoseChecksumsVerify) {
   EXPECT_EQ(manifest["inputs"]["top"]["sha256"].get<std::string>(),
             rig::sha256OfFile(room("top.png")));
   EXPECT_GT(manifest["quality"]["depth_valid_share"].get<double>(), 0.9);
+  // The refinement's data term leaves out only the lamps (far above the median), not the room.
+  EXPECT_GT(manifest["quality"]["refine_data_share"].get<double>(), 0.9);
+  EXPECT_LT(manifest["quality"]["refine_data_share"].get<double>(), 1.0);
   EXPECT_GT(manifest["seconds"]["total"].get<double>(), 0.0);
   EXPECT_EQ(rig::readExr((out / "depth.exr").string()).size(), cv::Size(256, 128));
 
@@ -104,6 +107,8 @@ TEST_F(ProcessCli, BadInputGivesOneLineAndNoFolder) {
   EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--baseline"));
   run = runRig("process " + pairArgs() + " --net-mirror maybe --out " + out.string());
   EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--net-mirror"));
+  run = runRig("process " + pairArgs() + " --refine-unexplained 0.5 --out " + out.string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--refine-unexplained"));
   run = runRig("process --top " + room("nope.png") + " --bottom " + room("bottom.png") +
                " --baseline 0.2 --model none --out " + out.string());
   EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "nope.png"));

@@ -120,6 +120,40 @@ TEST(Refine, LowersReflectanceErrorOnASynthRoom) {
   }
 }
 
+// Light that R.S has no place for (a mirror image of a window on a glossy floor: the image
+// there 2.5x what reflectance times shading gives) turns into paint without unexplainedClip;
+// with it those pixels leave the data term and keep the start's reflectance (here the truth).
+TEST(Refine, UnexplainedLightLeavesTheDataTermWithTheClip) {
+  const Toy toy;
+  const cv::Rect reflection(40, 30, 50, 20);
+  cv::Mat image = toy.image.clone();
+  image(reflection) *= 2.5;
+  const auto patchError = [&](const RefineOptions& options) {
+    const RefineResult result = refineIntrinsics(image, toy.reflectance, toy.shading, options);
+    for (size_t k = 1; k < result.energy.size(); ++k) {
+      EXPECT_LE(result.energy[k], result.energy[k - 1]);
+    }
+    // Reflectance is only known up to the scale s: compare R / mean R outside the patch.
+    cv::Mat outside(image.size(), CV_8U, cv::Scalar(255));
+    outside(reflection).setTo(0);
+    const double ratio =
+        cv::mean(result.reflectance, outside)[1] / cv::mean(toy.reflectance, outside)[1];
+    return cv::norm(result.reflectance(reflection) / ratio, toy.reflectance(reflection),
+                    cv::NORM_L1) /
+           reflection.area();
+  };
+  RefineOptions withClip;
+  withClip.unexplainedClip = 1.5f;
+  const double without = patchError(RefineOptions{});
+  const double with = patchError(withClip);
+  EXPECT_GT(without, 0.05) << "the reflection did not reach R: the test shows nothing";
+  EXPECT_LT(with, 0.3 * without) << without << " -> " << with;
+  // Only the patch left the data term (1000 of the 8192 pixels).
+  EXPECT_EQ(refineIntrinsics(image, toy.reflectance, toy.shading).dataShare, 1.0);
+  EXPECT_NEAR(refineIntrinsics(image, toy.reflectance, toy.shading, withClip).dataShare,
+              1.0 - static_cast<double>(reflection.area()) / image.total(), 0.01);
+}
+
 TEST(Refine, SameResultForAnyThreadCount) {
   const Toy toy;
   const cv::Mat r0 = shading::degradedReflectance(toy.reflectance, toy.shading, 2);
@@ -145,6 +179,9 @@ TEST(Refine, BadInputThrows) {
   RefineOptions bad;
   bad.pull = 0.f;
   EXPECT_THROW(refineIntrinsics(toy.image, toy.reflectance, toy.shading, bad), Error);
+  RefineOptions clipBelowOne;
+  clipBelowOne.unexplainedClip = 0.5f;
+  EXPECT_THROW(refineIntrinsics(toy.image, toy.reflectance, toy.shading, clipBelowOne), Error);
 }
 
 }  // namespace

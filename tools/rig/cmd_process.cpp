@@ -95,6 +95,9 @@ int runProcess(int argc, char** argv) {
       .value("refine-pull", "MU", "refinement pull towards the starting R and S (default 8)")
       .value("refine-lambda1", "L", "refinement TV weight on the reflectance")
       .value("refine-lambda2", "L", "refinement smoothness weight on the shading")
+      .value("refine-unexplained", "K",
+             "leave out of the refinement's data term pixels brighter than K x the start's "
+             "R.S (reflections, sun patches); 0 = off (default)")
       .value("manhattan-window", "PX", "Manhattan voting window at 512 rows (odd)", "61")
       .value("manhattan-threshold", "DEG", "a normal votes for an axis within this angle", "45")
       .value("manhattan-eps", "E", "guided-filter regulariser (smaller follows edges)", "0.01")
@@ -141,6 +144,12 @@ int runProcess(int argc, char** argv) {
   }
   if (options.has("refine-lambda2")) {
     settings.refine.lambdaShading = static_cast<float>(options.positive("refine-lambda2"));
+  }
+  if (options.has("refine-unexplained")) {
+    const double clip = options.number("refine-unexplained");
+    if (!(clip == 0 || clip >= 1))
+      throw rig::cli::UsageError("--refine-unexplained must be 0 (off) or >= 1");
+    settings.refine.unexplainedClip = static_cast<float>(clip);
   }
   const std::string netBase = options.text("net-base");
   using NetBase = rig::process::ProcessOptions::NetBase;
@@ -272,6 +281,7 @@ int runProcess(int argc, char** argv) {
          {{"lambda_reflectance", settings.refine.lambdaReflectance},
           {"lambda_shading", settings.refine.lambdaShading},
           {"pull", settings.refine.pull},
+          {"unexplained_clip", settings.refine.unexplainedClip},
           {"outer_iterations", settings.refine.outerIterations}}}}},
   };
   if (!quiet) std::cerr << "rig process: writing " << options.text("out") << "\n";
