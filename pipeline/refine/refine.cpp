@@ -417,8 +417,10 @@ void requireInputs(const cv::Mat& image, const cv::Mat& r0, const cv::Mat& s0) {
 
 // Takes out of the data term the pixels brighter (max channel) than `clip` x the start's
 // prediction R0.S0 there (both in the normalised units, s = 1).
-void leaveOutUnexplained(const std::vector<Channel>& channels, float clip, Plane& weight) {
+void leaveOutUnexplained(const std::vector<Channel>& channels, float clip, const cv::Mat& where,
+                         Plane& weight) {
   for (size_t i = 0; i < weight.size(); ++i) {
+    if (!where.empty() && where.data[i] == 0) continue;
     float image = 0.f, predicted = 0.f;
     for (const Channel& ch : channels) {
       image = std::max(image, ch.image[i]);
@@ -439,6 +441,11 @@ RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
   if (!(options.tvStepBalance > 0)) throw Error("refinement: tv step balance must be positive");
   if (!(options.unexplainedClip == 0.f || options.unexplainedClip >= 1.f)) {
     throw Error("refinement: the unexplained-light clip must be 0 (off) or >= 1");
+  }
+  const cv::Mat& where = options.unexplainedWhere;
+  if (!where.empty() &&
+      (where.size() != image.size() || where.type() != CV_8U || !where.isContinuous())) {
+    throw Error("refinement: the unexplained-light mask must be CV_8U of the image's size");
   }
   Grid g{image.cols, image.rows, std::max(1, options.threads)};
   cv::Mat clean;
@@ -495,7 +502,9 @@ RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
     for (float& x : ch.s0) x = static_cast<float>(x * s0Scale);
     ch.s = ch.s0;
   }
-  if (options.unexplainedClip > 0.f) leaveOutUnexplained(channels, options.unexplainedClip, weight);
+  if (options.unexplainedClip > 0.f) {
+    leaveOutUnexplained(channels, options.unexplainedClip, options.unexplainedWhere, weight);
+  }
 
   RefineResult result;
   const double scale = solve(g, channels, options, options.coarseLevels, &result.energy);

@@ -44,8 +44,11 @@ struct RefineOptions {
   // predicts there carry light the Lambertian model of the start has no place for: a glossy
   // floor's mirror image of a bright window, a sun patch the light model does not know. They
   // leave the data term too, so their R and S follow the priors (TV and the pull towards the
-  // start) instead of taking that light as paint. 0 = off (pipeline/refine/README.md).
+  // start) instead of taking that light as paint. 0 = off here; `rig process` uses 1.5 on the
+  // floors (pipelineRefineOptions, pipeline/refine/README.md).
   float unexplainedClip = 0.f;
+  // Where the clip applies: CV_8U of the image's size, non-zero pixels only; empty = everywhere.
+  cv::Mat unexplainedWhere;
   float tvStepBalance = 1.f;  // primal step 1/(4c), dual step c/2 (tau sigma |K|^2 <= 1)
   int threads = 2;
 };

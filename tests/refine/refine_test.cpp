@@ -152,6 +152,15 @@ TEST(Refine, UnexplainedLightLeavesTheDataTermWithTheClip) {
   EXPECT_EQ(refineIntrinsics(image, toy.reflectance, toy.shading).dataShare, 1.0);
   EXPECT_NEAR(refineIntrinsics(image, toy.reflectance, toy.shading, withClip).dataShare,
               1.0 - static_cast<double>(reflection.area()) / image.total(), 0.01);
+  // The clip applies only where unexplainedWhere allows: outside the patch it changes nothing.
+  RefineOptions elsewhere = withClip;
+  elsewhere.unexplainedWhere = cv::Mat(image.size(), CV_8U, cv::Scalar(255));
+  elsewhere.unexplainedWhere(reflection).setTo(0);
+  EXPECT_EQ(refineIntrinsics(image, toy.reflectance, toy.shading, elsewhere).dataShare, 1.0);
+  EXPECT_DOUBLE_EQ(patchError(elsewhere), without);
+  RefineOptions wrongMask = withClip;
+  wrongMask.unexplainedWhere = cv::Mat(8, 16, CV_8U, cv::Scalar(255));
+  EXPECT_THROW(refineIntrinsics(image, toy.reflectance, toy.shading, wrongMask), Error);
 }
 
 TEST(Refine, SameResultForAnyThreadCount) {
