@@ -79,6 +79,18 @@ void requireCapture(const Capture& capture) {
 
 // Reflectance that explains the image under `shading`, for runs without a network:
 // R = I / S, scaled so its 99th percentile is 0.9, clipped to [0, 1].
+// Pixels whose normal (CV_32FC3, y down) is within 25 degrees of straight up: the floors.
+cv::Mat floorMask(const cv::Mat& normal) {
+  const float cos25 = 0.906f;
+  cv::Mat mask(normal.size(), CV_8U);
+  for (int v = 0; v < normal.rows; ++v) {
+    const auto* n = normal.ptr<cv::Vec3f>(v);
+    auto* m = mask.ptr<uint8_t>(v);
+    for (int u = 0; u < normal.cols; ++u) m[u] = -n[u][1] > cos25 ? 255 : 0;
+  }
+  return mask;
+}
+
 cv::Mat reflectanceFromShading(const cv::Mat& image, const cv::Mat& shading) {
   cv::Mat ratio(image.size(), CV_32FC3, cv::Scalar::all(0));
   std::vector<float> values;
@@ -234,6 +246,9 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   begin("refine");
   refine::RefineOptions refineOptions = options.refine;
   refineOptions.threads = options.threads;
+  if (options.unexplainedWhere == ProcessOptions::UnexplainedWhere::Floors) {
+    refineOptions.unexplainedWhere = floorMask(result.normal);
+  }
   refine::RefineResult refined = refine::refineIntrinsics(
       result.topLinear, result.reflectanceCoarse, result.shadingInitial, refineOptions);
   result.reflectanceRefined = refined.reflectance;

@@ -39,6 +39,10 @@ struct Capture {
 inline refine::RefineOptions pipelineRefineOptions() {
   refine::RefineOptions options;
   options.pull = 8.f;
+  // On the floors only (ProcessOptions::unexplainedWhere): measured on 60 held-out rooms, refined
+  // sMSE 2 % lower on their mean, 3 % on the specular dark and noir sets, within 1 % elsewhere
+  // (pipeline/refine/README.md).
+  options.unexplainedClip = 1.5f;
   return options;
 }
 
@@ -66,6 +70,10 @@ struct ProcessOptions {
   // a model), or their per-pixel geometric mean.
   enum class CoarseReflectance { Net, Shading, Blend };
   CoarseReflectance coarse = CoarseReflectance::Net;
+  // Where refine.unexplainedClip (when on) applies: every pixel, or only the floors (normals
+  // within 25 degrees of up), where a glossy finish mirrors the room at grazing angles.
+  enum class UnexplainedWhere { Everywhere, Floors };
+  UnexplainedWhere unexplainedWhere = UnexplainedWhere::Floors;
   // Illumination-map points (top camera frame, metres); empty = chosen automatically in free
   // space around the camera (see automaticProbes()).
   std::vector<Eigen::Vector3d> probes;

@@ -2,7 +2,8 @@
 // the shipped int8 net) against the scores of the paper's published results there
 // (../shared/data/README.md). Guards what we beat (normals on both scenes, reflectance on the
 // classroom) and keeps the bedroom's reflectance, which does not beat the paper yet, from
-// sliding back past the shipped figure (v6 with the mirrored net run: 0.0215 / 0.0282; bound 3 %
+// sliding back past the shipped figure (v6 with the mirrored net run and the floors' unexplained
+// light out of the refinement's data term: 0.0207 / 0.0272; bound 3 %
 // above it, room for floating-point differences between compilers and ISAs). Skips without
 // ../shared/data.
 #include <gtest/gtest.h>
@@ -64,7 +65,7 @@ TEST_P(Lrg360Process, ScoresStayBelowTheirBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Lrg360Process,
-                         ::testing::Values(Bounds{"bedroom", 12.69, 16.94, 0.0222, 0.0291},
+                         ::testing::Values(Bounds{"bedroom", 12.69, 16.94, 0.0213, 0.0280},
                                            Bounds{"classroom", 14.20, 17.97, 0.0108, 0.0133}),
                          [](const ::testing::TestParamInfo<Bounds>& info) {
                            return std::string(info.param.scene);

@@ -84,6 +84,9 @@ TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectanc
     std::ifstream in(out / "manifest.json");
     const nlohmann::json manifest = nlohmann::json::parse(in);
     EXPECT_EQ(manifest["parameters"]["net"]["mirror"].get<bool>(), mode == "default");
+    // The refinement's default: floors' light above 1.5x its start leaves the data term.
+    EXPECT_NEAR(manifest["parameters"]["refine"]["unexplained_clip"].get<double>(), 1.5, 1e-6);
+    EXPECT_EQ(manifest["parameters"]["refine"]["unexplained_on"].get<std::string>(), "floors");
     reflectance[mode] = rig::readExr((out / "reflectance.exr").string());
   }
   ASSERT_EQ(reflectance["default"].size(), reflectance["off"].size());
@@ -91,6 +94,32 @@ TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectanc
                             reflectance["off"].total() / 3;
   EXPECT_GT(meanChange, 1e-4) << "the mirrored run was not used";
   EXPECT_LT(meanChange, 0.1) << "the average is far from a single run";
+}
+
+// --refine-unexplained takes pixels out of the refinement's data term (with the net's start;
+// without a model the start explains the image exactly); restricted to the floors
+// it takes fewer. manifest.json records both settings and the share kept.
+TEST_F(ProcessCli, UnexplainedLightClipIsRecordedAndFloorsOnlyKeepsMore) {
+  const auto share = [&](const std::string& extra, const std::string& name) {
+    const fs::path out = root_ / name;
+    const auto run = runRig("process " + pairArgs() + " --net-mirror off --quiet" + extra +
+                            " --out " + out.string());
+    EXPECT_EQ(run.exitCode, 0) << run.output;
+    std::ifstream in(out / "manifest.json");
+    const nlohmann::json manifest = nlohmann::json::parse(in);
+    return std::make_pair(manifest["quality"]["refine_data_share"].get<double>(),
+                          manifest["parameters"]["refine"]);
+  };
+  const auto [off, offParameters] = share(" --refine-unexplained 0", "clip_off");
+  const auto [all, allParameters] =
+      share(" --refine-unexplained 1.1 --refine-unexplained-on all", "clip_all");
+  const auto [floors, floorParameters] = share(" --refine-unexplained 1.1", "clip_floors");
+  EXPECT_LT(all, floors);
+  EXPECT_LT(floors, off);
+  EXPECT_EQ(offParameters["unexplained_clip"].get<double>(), 0.0);
+  EXPECT_NEAR(allParameters["unexplained_clip"].get<double>(), 1.1, 1e-6);
+  EXPECT_EQ(allParameters["unexplained_on"].get<std::string>(), "all");
+  EXPECT_EQ(floorParameters["unexplained_on"].get<std::string>(), "floors");
 }
 
 TEST_F(ProcessCli, BadInputGivesOneLineAndNoFolder) {
@@ -109,6 +138,9 @@ TEST_F(ProcessCli, BadInputGivesOneLineAndNoFolder) {
   EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--net-mirror"));
   run = runRig("process " + pairArgs() + " --refine-unexplained 0.5 --out " + out.string());
   EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--refine-unexplained"));
+  run = runRig("process " + pairArgs() +
+               " --refine-unexplained 2 --refine-unexplained-on walls --out " + out.string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "walls"));
   run = runRig("process --top " + room("nope.png") + " --bottom " + room("bottom.png") +
                " --baseline 0.2 --model none --out " + out.string());
   EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "nope.png"));

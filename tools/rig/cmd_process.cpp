@@ -97,7 +97,9 @@ int runProcess(int argc, char** argv) {
       .value("refine-lambda2", "L", "refinement smoothness weight on the shading")
       .value("refine-unexplained", "K",
              "leave out of the refinement's data term pixels brighter than K x the start's "
-             "R.S (reflections, sun patches); 0 = off (default)")
+             "R.S (reflections, sun patches); 0 = off (default 1.5)")
+      .value("refine-unexplained-on", "all|floors",
+             "where --refine-unexplained applies: every pixel or only floors", "floors")
       .value("manhattan-window", "PX", "Manhattan voting window at 512 rows (odd)", "61")
       .value("manhattan-threshold", "DEG", "a normal votes for an axis within this angle", "45")
       .value("manhattan-eps", "E", "guided-filter regulariser (smaller follows edges)", "0.01")
@@ -150,6 +152,16 @@ int runProcess(int argc, char** argv) {
     if (!(clip == 0 || clip >= 1))
       throw rig::cli::UsageError("--refine-unexplained must be 0 (off) or >= 1");
     settings.refine.unexplainedClip = static_cast<float>(clip);
+  }
+  const std::string unexplainedOn = options.text("refine-unexplained-on");
+  using UnexplainedWhere = rig::process::ProcessOptions::UnexplainedWhere;
+  if (unexplainedOn == "floors") {
+    settings.unexplainedWhere = UnexplainedWhere::Floors;
+  } else if (unexplainedOn == "all") {
+    settings.unexplainedWhere = UnexplainedWhere::Everywhere;
+  } else {
+    throw rig::cli::UsageError("--refine-unexplained-on: '" + unexplainedOn +
+                               "' is not all or floors");
   }
   const std::string netBase = options.text("net-base");
   using NetBase = rig::process::ProcessOptions::NetBase;
@@ -282,6 +294,7 @@ int runProcess(int argc, char** argv) {
           {"lambda_shading", settings.refine.lambdaShading},
           {"pull", settings.refine.pull},
           {"unexplained_clip", settings.refine.unexplainedClip},
+          {"unexplained_on", unexplainedOn},
           {"outer_iterations", settings.refine.outerIterations}}}}},
   };
   if (!quiet) std::cerr << "rig process: writing " << options.text("out") << "\n";
