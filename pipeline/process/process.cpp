@@ -81,13 +81,10 @@ void requireCapture(const Capture& capture) {
 // R = I / S, scaled so its 99th percentile is 0.9, clipped to [0, 1].
 // Pixels whose normal (CV_32FC3, y down) is within 25 degrees of straight up: the floors.
 cv::Mat floorMask(const cv::Mat& normal) {
-  const float cos25 = 0.906f;
-  cv::Mat mask(normal.size(), CV_8U);
-  for (int v = 0; v < normal.rows; ++v) {
-    const auto* n = normal.ptr<cv::Vec3f>(v);
-    auto* m = mask.ptr<uint8_t>(v);
-    for (int u = 0; u < normal.cols; ++u) m[u] = -n[u][1] > cos25 ? 255 : 0;
-  }
+  const double cos25 = 0.906;
+  cv::Mat normalY, mask;
+  cv::extractChannel(normal, normalY, 1);
+  cv::compare(normalY, -cos25, mask, cv::CMP_LT);
   return mask;
 }
 

@@ -44,6 +44,28 @@ class RnnetCli : public ::testing::Test {
     if (!root_.empty()) fs::remove_all(root_);
   }
   std::string in(const std::string& name) const { return (root_ / name).string(); }
+  // A rows x 2 rows input, top<rows>.png (stripes and gradients the net's output follows) and
+  // depth<rows>.exr (a sphere of radius `metres`).
+  void writePatternedInput(int rows, float metres) const {
+    const int step = rows / 128;
+    cv::Mat top(rows, 2 * rows, CV_8UC3), depth(rows, 2 * rows, CV_32F, cv::Scalar(metres));
+    for (int y = 0; y < top.rows; ++y)
+      for (int x = 0; x < top.cols; ++x)
+        top.at<cv::Vec3b>(y, x) =
+            cv::Vec3b((x / step) % 256, 2 * y / step, (x / (8 * step)) % 2 ? 200 : 40);
+    rig::writePng(in("top" + std::to_string(rows) + ".png"), top);
+    rig::writeExr(in("depth" + std::to_string(rows) + ".exr"), depth);
+  }
+  // `rig rnnet` on that input with extra options into `out`; its reflectance (empty on failure).
+  cv::Mat reflectanceOfPatternedInput(int rows, const std::string& extra, const std::string& out,
+                                      std::string* output = nullptr) const {
+    const std::string stem = std::to_string(rows);
+    const RigRun run = runRig("rnnet --top " + in("top" + stem + ".png") + " --depth " +
+                              in("depth" + stem + ".exr") + extra + " --out " + in(out));
+    EXPECT_EQ(run.exitCode, 0) << run.output;
+    if (output) *output = run.output;
+    return rig::readExr(in(out + "/reflectance.exr"));
+  }
   fs::path root_;
 };
 
@@ -146,17 +168,9 @@ TEST_F(RnnetCli, MissingTopIsOneErrorLine) {
 // its outputs come back at the input's size; a height at or above the input's runs at that size.
 TEST_F(RnnetCli, NetHeightRunsTheNetSmallerAndEnlargesItsOutputs) {
   if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
-  cv::Mat top(256, 512, CV_8UC3), depth(256, 512, CV_32F, cv::Scalar(2.0f));
-  for (int y = 0; y < top.rows; ++y)
-    for (int x = 0; x < top.cols; ++x)
-      top.at<cv::Vec3b>(y, x) = cv::Vec3b((x / 2) % 256, y, (x / 16) % 2 ? 200 : 40);
-  rig::writePng(in("top256.png"), top);
-  rig::writeExr(in("depth256.exr"), depth);
+  writePatternedInput(256, 2.0f);
   const auto rnnet = [&](const std::string& extra, const std::string& out) {
-    const RigRun run = runRig("rnnet --top " + in("top256.png") + " --depth " + in("depth256.exr") +
-                              " --threads 1" + extra + " --out " + in(out));
-    EXPECT_EQ(run.exitCode, 0) << run.output;
-    return rig::readExr(in(out + "/reflectance.exr"));
+    return reflectanceOfPatternedInput(256, " --threads 1" + extra, out);
   };
   const cv::Mat byDefault = rnnet("", "default");
   const cv::Mat fullSize = rnnet(" --net-height 0", "full");
@@ -171,18 +185,13 @@ TEST_F(RnnetCli, NetHeightRunsTheNetSmallerAndEnlargesItsOutputs) {
 // at the input's size, and the summary line says where the net ran.
 TEST_F(RnnetCli, NetHeightDefaultsTo256OnALargerInput) {
   if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
-  cv::Mat top(512, 1024, CV_8UC3), depth(512, 1024, CV_32F, cv::Scalar(3.0f));
-  for (int y = 0; y < top.rows; ++y)
-    for (int x = 0; x < top.cols; ++x)
-      top.at<cv::Vec3b>(y, x) = cv::Vec3b((x / 4) % 256, y / 2, (x / 32) % 2 ? 210 : 30);
-  rig::writePng(in("top512.png"), top);
-  rig::writeExr(in("depth512.exr"), depth);
+  writePatternedInput(512, 3.0f);
   const auto rnnet = [&](const std::string& extra, const std::string& out) {
-    const RigRun run = runRig("rnnet --top " + in("top512.png") + " --depth " + in("depth512.exr") +
-                              " --threads 2" + extra + " --out " + in(out));
-    EXPECT_EQ(run.exitCode, 0) << run.output;
-    EXPECT_NE(run.output.find("net at 512x256"), std::string::npos) << run.output;
-    return rig::readExr(in(out + "/reflectance.exr"));
+    std::string output;
+    const cv::Mat reflectance =
+        reflectanceOfPatternedInput(512, " --threads 2" + extra, out, &output);
+    EXPECT_NE(output.find("net at 512x256"), std::string::npos) << output;
+    return reflectance;
   };
   const cv::Mat byDefault = rnnet("", "default");
   const cv::Mat at256 = rnnet(" --net-height 256", "at256");

@@ -20,6 +20,13 @@
 
 namespace {
 
+// A default value for the help text, as written on a command line ("1.5", not "1.500000").
+std::string shortNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 std::vector<Eigen::Vector3d> parseProbes(const std::string& text) {
   std::vector<Eigen::Vector3d> points;
   std::stringstream list(text);
@@ -97,9 +104,14 @@ int runProcess(int argc, char** argv) {
       .value("refine-lambda2", "L", "refinement smoothness weight on the shading")
       .value("refine-unexplained", "K",
              "leave out of the refinement's data term pixels brighter than K x the start's "
-             "R.S (reflections, sun patches); 0 = off (default 1.5)")
+             "R.S (reflections, sun patches); 0 = off",
+             shortNumber(rig::process::pipelineRefineOptions().unexplainedClip))
       .value("refine-unexplained-on", "all|floors",
-             "where --refine-unexplained applies: every pixel or only floors", "floors")
+             "where --refine-unexplained applies: every pixel or only floors",
+             rig::process::ProcessOptions().unexplainedWhere ==
+                     rig::process::ProcessOptions::UnexplainedWhere::Floors
+                 ? "floors"
+                 : "all")
       .value("manhattan-window", "PX", "Manhattan voting window at 512 rows (odd)", "61")
       .value("manhattan-threshold", "DEG", "a normal votes for an axis within this angle", "45")
       .value("manhattan-eps", "E", "guided-filter regulariser (smaller follows edges)", "0.01")
