@@ -9,6 +9,7 @@
 
 #include "pipeline/core/checksum.h"
 #include "pipeline/core/image_io.h"
+#include "pipeline/process/process.h"
 #include "tests/support/rig_cli.h"
 
 namespace {
@@ -87,6 +88,13 @@ TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectanc
     // The refinement's default: floors' light above 1.5x its start leaves the data term.
     EXPECT_NEAR(manifest["parameters"]["refine"]["unexplained_clip"].get<double>(), 1.5, 1e-6);
     EXPECT_EQ(manifest["parameters"]["refine"]["unexplained_on"].get<std::string>(), "floors");
+    // The command line's defaults (shown by --help) are the pipeline's own weights.
+    const rig::refine::RefineOptions pipeline = rig::process::pipelineRefineOptions();
+    EXPECT_EQ(manifest["parameters"]["refine"]["pull"].get<double>(), pipeline.pull);
+    EXPECT_EQ(manifest["parameters"]["refine"]["lambda_reflectance"].get<double>(),
+              pipeline.lambdaReflectance);
+    EXPECT_EQ(manifest["parameters"]["refine"]["lambda_shading"].get<double>(),
+              pipeline.lambdaShading);
     reflectance[mode] = rig::readExr((out / "reflectance.exr").string());
   }
   ASSERT_EQ(reflectance["default"].size(), reflectance["off"].size());

@@ -57,6 +57,9 @@ cv::Mat readRgb8(const std::string& path) {
 }
 
 int runProcess(int argc, char** argv) {
+  // The help's defaults are the pipeline's own, so the two cannot drift apart.
+  const rig::refine::RefineOptions refineDefaults = rig::process::pipelineRefineOptions();
+  const rig::normals::ManhattanOptions manhattanDefaults;
   rig::cli::Options options(
       "process",
       "Runs the whole pipeline on a rectified top/bottom equirect pair: stereo depth, the "
@@ -99,22 +102,28 @@ int runProcess(int argc, char** argv) {
       .value("coarse", "net|shading|blend",
              "refinement start: RN-Net reflectance, image / shading, or their geometric mean",
              "net")
-      .value("refine-pull", "MU", "refinement pull towards the starting R and S (default 8)")
-      .value("refine-lambda1", "L", "refinement TV weight on the reflectance")
-      .value("refine-lambda2", "L", "refinement smoothness weight on the shading")
+      .value("refine-pull", "MU", "refinement pull towards the starting R and S",
+             shortNumber(refineDefaults.pull))
+      .value("refine-lambda1", "L", "refinement TV weight on the reflectance",
+             shortNumber(refineDefaults.lambdaReflectance))
+      .value("refine-lambda2", "L", "refinement smoothness weight on the shading",
+             shortNumber(refineDefaults.lambdaShading))
       .value("refine-unexplained", "K",
              "leave out of the refinement's data term pixels brighter than K x the start's "
              "R.S (reflections, sun patches); 0 = off",
-             shortNumber(rig::process::pipelineRefineOptions().unexplainedClip))
+             shortNumber(refineDefaults.unexplainedClip))
       .value("refine-unexplained-on", "all|floors",
              "where --refine-unexplained applies: every pixel or only floors",
              rig::process::ProcessOptions().unexplainedWhere ==
                      rig::process::ProcessOptions::UnexplainedWhere::Floors
                  ? "floors"
                  : "all")
-      .value("manhattan-window", "PX", "Manhattan voting window at 512 rows (odd)", "61")
-      .value("manhattan-threshold", "DEG", "a normal votes for an axis within this angle", "45")
-      .value("manhattan-eps", "E", "guided-filter regulariser (smaller follows edges)", "0.01")
+      .value("manhattan-window", "PX", "Manhattan voting window at 512 rows (odd)",
+             shortNumber(manhattanDefaults.window))
+      .value("manhattan-threshold", "DEG", "a normal votes for an axis within this angle",
+             shortNumber(manhattanDefaults.thresholdDegrees))
+      .value("manhattan-eps", "E", "guided-filter regulariser (smaller follows edges)",
+             shortNumber(manhattanDefaults.eps))
       .flag("overwrite", "replace DIR if it exists")
       .flag("quiet", "no progress on stderr")
       .required("out", "DIR", "results folder");
@@ -151,14 +160,9 @@ int runProcess(int argc, char** argv) {
   } else {
     throw rig::cli::UsageError("--coarse: '" + coarse + "' is not net, shading or blend");
   }
-  if (options.has("refine-pull"))
-    settings.refine.pull = static_cast<float>(options.positive("refine-pull"));
-  if (options.has("refine-lambda1")) {
-    settings.refine.lambdaReflectance = static_cast<float>(options.positive("refine-lambda1"));
-  }
-  if (options.has("refine-lambda2")) {
-    settings.refine.lambdaShading = static_cast<float>(options.positive("refine-lambda2"));
-  }
+  settings.refine.pull = static_cast<float>(options.positive("refine-pull"));
+  settings.refine.lambdaReflectance = static_cast<float>(options.positive("refine-lambda1"));
+  settings.refine.lambdaShading = static_cast<float>(options.positive("refine-lambda2"));
   if (options.has("refine-unexplained")) {
     const double clip = options.number("refine-unexplained");
     if (!(clip == 0 || clip >= 1))
