@@ -75,6 +75,37 @@ TEST_F(EvalCli, ScoresDepthAndWritesJson) {
   EXPECT_NEAR(json["depth"]["mid"]["abs_rel"].get<double>(), 0.1, 1e-6);
 }
 
+// With the true normals beside the reflectance, the JSON splits each reflectance sMSE by
+// surface; the parts add up to the whole.
+TEST_F(EvalCli, SplitsReflectanceErrorBySurfaceWhenTheTruthHasNormals) {
+  cv::Mat truth(16, 32, CV_8UC3), normals(16, 32, CV_32FC3);
+  for (int v = 0; v < 16; ++v)
+    for (int u = 0; u < 32; ++u) {
+      const bool floor = v >= 12;
+      truth.at<cv::Vec3b>(v, u) = floor ? cv::Vec3b(60, 50, 40) : cv::Vec3b(200, 190, 180);
+      normals.at<cv::Vec3f>(v, u) = floor ? cv::Vec3f(0, -1, 0) : cv::Vec3f(0, 0, -1);
+    }
+  cv::Mat prediction = truth.clone();
+  prediction.rowRange(12, 16) += cv::Scalar::all(60);
+  rig::writePng(path("gt/reflectance.png"), truth);
+  rig::writeExr(path("gt/normal.exr"), normals);
+  rig::writePng(path("pred/reflectance_refined.png"), prediction);
+  const RigRun run = runRig("eval --gt " + path("gt") + " --pred " + path("pred") + " --json " +
+                            path("scores.json"));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NE(run.output.find("of which floor (25.0 % of pixels"), std::string::npos) << run.output;
+  std::ifstream file(path("scores.json"));
+  const nlohmann::json refined = nlohmann::json::parse(file)["reflectance"]["refined"];
+  const nlohmann::json& split = refined["smse_by_surface"];
+  ASSERT_TRUE(split.is_object()) << refined.dump();
+  double sum = 0;
+  for (const auto& [name, part] : split.items()) sum += part["smse_full"].get<double>();
+  EXPECT_NEAR(sum, refined["smse"]["full"].get<double>(), 1e-12);
+  EXPECT_DOUBLE_EQ(split["floor"]["share"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(split["wall"]["share"].get<double>(), 0.75);
+  EXPECT_GT(split["floor"]["smse_full"].get<double>(), split["wall"]["smse_full"].get<double>());
+}
+
 TEST_F(EvalCli, SizeMismatchFailsWithOneLineAndNoJson) {
   rig::writeExr(path("gt/depth.exr"), depth(16, 1.f));
   rig::writeExr(path("pred/depth.exr"), depth(8, 1.f));

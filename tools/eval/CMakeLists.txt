@@ -4,5 +4,6 @@ add_library(rig_eval
   layout.cpp
   metrics.cpp
   report.cpp
+  surface_split.cpp
 )
 target_link_libraries(rig_eval PUBLIC rig_core PRIVATE nlohmann_json::nlohmann_json)

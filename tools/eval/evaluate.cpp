@@ -126,6 +126,9 @@ EvalReport evaluate(const EvalFiles& files) {
   // Several predictions often share one ground truth: load it once.
   std::string loadedGtPath;
   cv::Mat gtReflectance;
+  const cv::Mat gtNormals = files.normalGt.empty() || files.reflectance.empty()
+                                ? cv::Mat()
+                                : loadNormalMap(files.normalGt);
   for (const NamedPair& entry : files.reflectance) {
     if (entry.files.gt != loadedGtPath) {
       gtReflectance = loadReflectance(entry.files.gt);
@@ -133,11 +136,20 @@ EvalReport evaluate(const EvalFiles& files) {
     }
     const cv::Mat pred = loadReflectance(entry.files.pred);
     requireSameSize(pred, entry.files.pred, gtReflectance, entry.files.gt);
-    report.reflectance.push_back({entry.name, entry.files, namingFiles(entry.files, [&] {
-                                    return RegionScores<double>{
-                                        reflectanceSmse(pred, gtReflectance, Region::Full),
-                                        reflectanceSmse(pred, gtReflectance, Region::Mid)};
-                                  })});
+    ReflectanceScore score{entry.name,
+                           entry.files,
+                           namingFiles(entry.files,
+                                       [&] {
+                                         return RegionScores<double>{
+                                             reflectanceSmse(pred, gtReflectance, Region::Full),
+                                             reflectanceSmse(pred, gtReflectance, Region::Mid)};
+                                       }),
+                           {}};
+    if (!gtNormals.empty()) {
+      requireSameSize(gtNormals, files.normalGt, gtReflectance, entry.files.gt);
+      score.bySurface = reflectanceErrorBySurface(pred, gtReflectance, gtNormals);
+    }
+    report.reflectance.push_back(std::move(score));
   }
   for (const NamedPair& entry : files.lights) {
     const cv::Mat pred = loadIlluminationMap(entry.files.pred);

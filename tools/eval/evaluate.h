@@ -9,6 +9,7 @@
 
 #include "tools/eval/layout.h"
 #include "tools/eval/metrics.h"
+#include "tools/eval/surface_split.h"
 
 namespace rig::eval {
 
@@ -37,6 +38,7 @@ struct ReflectanceScore {
   std::string name;  // "refined", "coarse" or "given"
   FilePair files;
   RegionScores<double> smse;
+  std::vector<SurfaceError> bySurface;  // the full sMSE split; empty without true normals
 };
 
 // An illumination map is scored whole: its pole rows are real light, not a camera artefact.

@@ -158,10 +158,12 @@ EvalFiles discoverFiles(const EvalSources& sources) {
   files.depth =
       pair("depth", find(sources.depth, sources.predDir, {"depth.exr"}),
            find(sources.depthGt, sources.gtDir, {"depth.exr", "depth_gt.exr"}), files.missing);
+  const Search normalGt = find(sources.normalGt, sources.gtDir, {"normal.exr", "normal_gt.png"});
+  files.normalGt = normalGt.found;
   files.normal =
       pair("normal",
            find(sources.normal, sources.predDir, {"normal.exr", "normal.png", "output_normal.png"}),
-           find(sources.normalGt, sources.gtDir, {"normal.exr", "normal_gt.png"}), files.missing);
+           normalGt, files.missing);
   discoverReflectance(sources,
                       find(sources.reflectanceGt, sources.gtDir,
                            {"reflectance.png", "albedo_gt.png", "reflectance.exr"}),

@@ -37,6 +37,9 @@ struct EvalFiles {
   std::optional<FilePair> normal;
   std::vector<NamedPair> reflectance;
   std::vector<NamedPair> lights;
+  // The ground truth's normals when found, with or without a predicted normal map: they split
+  // each reflectance error by surface (floor, ceiling, wall). Empty when there are none.
+  std::string normalGt;
   // One line per quantity that could not be paired, saying which side is missing and where
   // it was looked for.
   std::vector<std::string> missing;

@@ -138,7 +138,7 @@ double normalMaeDegrees(const cv::Mat& pred, const cv::Mat& gt, Region region) {
   return angleSum / pixels;
 }
 
-double reflectanceSmse(const cv::Mat& pred, const cv::Mat& gt, Region region) {
+double reflectanceScale(const cv::Mat& pred, const cv::Mat& gt, Region region) {
   requireSameShape(pred, gt, "reflectance sMSE");
   const cv::Mat p = unitFloat(pred);
   const cv::Mat g = unitFloat(gt);
@@ -154,7 +154,15 @@ double reflectanceSmse(const cv::Mat& pred, const cv::Mat& gt, Region region) {
     }
   }
   // An all-black prediction has no best scale; scoring it unscaled (s = 0) gives mean(g^2).
-  const double scale = pp > 0 ? pg / pp : 0.0;
+  return pp > 0 ? pg / pp : 0.0;
+}
+
+double reflectanceSmse(const cv::Mat& pred, const cv::Mat& gt, Region region) {
+  const double scale = reflectanceScale(pred, gt, region);
+  const cv::Mat p = unitFloat(pred);
+  const cv::Mat g = unitFloat(gt);
+  const RowRange rows = rowsOf(gt, region);
+  const int values = g.cols * g.channels();
   double squaredSum = 0;
   for (int v = rows.begin; v < rows.end; ++v) {
     const float* pr = p.ptr<float>(v);

@@ -28,6 +28,8 @@ double normalMaeDegrees(const cv::Mat& pred, const cv::Mat& gt, Region region);
 // pred, gt: CV_8UC3 sRGB PNG values (or CV_32FC3 in [0,1]); s = sum(p g)/sum(p^2) over the
 // region's pixels and channels, then mean((s p - g)^2).
 double reflectanceSmse(const cv::Mat& pred, const cv::Mat& gt, Region region);
+// The scale s of reflectanceSmse (0 for an all-black prediction, which has no best scale).
+double reflectanceScale(const cv::Mat& pred, const cv::Mat& gt, Region region);
 
 // pred, gt: CV_32FC3 linear HDR maps of one size; pred scaled by least squares to gt, both
 // tone-mapped by clip((x/m)^(1/2.2), 0, 1), m = 99th percentile of gt luminance; PSNR in dB.

@@ -79,6 +79,13 @@ std::string formatReport(const EvalReport& report) {
   for (const ReflectanceScore& score : report.reflectance) {
     table.regions("reflectance sMSE, " + score.name + " (sRGB [0,1])", score.smse,
                   [](double smse) { return fixed(smse, 5); });
+    for (const SurfaceError& part : score.bySurface) {
+      if (part.share == 0) continue;
+      table.row("  of which " + part.surface + " (" + fixed(100 * part.share, 1) +
+                    " % of pixels, truth " + fixed(part.truthMean, 3) + ", prediction " +
+                    fixed(part.predictionMean, 3) + ")",
+                "full", fixed(part.contribution, 5));
+    }
   }
   if (report.depth) {
     table.regions("depth AbsRel", *report.depth,
@@ -116,6 +123,16 @@ std::string reportJson(const EvalReport& report) {
   for (const ReflectanceScore& score : report.reflectance) {
     json entry = filesJson(score.files);
     entry["smse"] = {{"full", score.smse.full}, {"mid", score.smse.mid}};
+    if (!score.bySurface.empty()) {
+      json split = json::object();
+      for (const SurfaceError& part : score.bySurface) {
+        split[part.surface] = {{"share", part.share},
+                               {"truth_mean", part.truthMean},
+                               {"prediction_mean", part.predictionMean},
+                               {"smse_full", part.contribution}};
+      }
+      entry["smse_by_surface"] = split;
+    }
     reflectance[score.name] = entry;
   }
   root["reflectance"] = reflectance;

@@ -20,7 +20,9 @@ constexpr const char* kSummary =
     "output_albedo_refined.png). Explicit files replace discovery. Prediction and ground truth\n"
     "must have the same size (nothing is resampled). Missing depth counts as d = 0 (error 1).\n"
     "Normal PNGs use the lrg360 encoding; reflectance PNGs are scored on sRGB values in [0,1].\n"
-    "PSNR of a perfect match is reported as the cap, 100 dB.";
+    "PSNR of a perfect match is reported as the cap, 100 dB. When the ground truth has normals,\n"
+    "each reflectance sMSE (full) is also split over its surfaces: black paint (truth below 0.1),\n"
+    "floor, ceiling, wall and other, with the parts' shares, mean values and errors.";
 
 int runEval(int argc, char** argv) {
   rig::cli::Options options("eval", kSummary);
