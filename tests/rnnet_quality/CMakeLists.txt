@@ -18,6 +18,10 @@ target_link_libraries(rnnet_shipped_quality_tests PRIVATE rig_shipped_models)
 # Python with torch is installed (the training tools' own dependency, not the firmware's).
 find_program(RIG_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(RIG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
+  # The scores' means over rooms need Python alone.
+  add_test(NAME RnnetTraining.MeanScores
+    COMMAND ${RIG_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/rnnet/test_mean_scores.py)
+  set_tests_properties(RnnetTraining.MeanScores PROPERTIES LABELS training)
   execute_process(COMMAND ${RIG_PYTHON3} -c "import torch, cv2, numpy" RESULT_VARIABLE rig_torch_missing
     OUTPUT_QUIET ERROR_QUIET)
   if(rig_torch_missing EQUAL 0)

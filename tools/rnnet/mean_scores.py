@@ -6,6 +6,9 @@
 
 Keys: rooms, normal_mae_deg_<region>, and reflectance_smse_<region> (coarse) or, with
 --process, refined_smse_<region>, coarse_smse_<region>, depth_abs_rel_mid; region full / mid.
+When every file has rig eval's split by surface (the truth has normals), also the mean part
+of each surface in the full sMSE: reflectance_<surface>_smse_full (coarse) or, with --process,
+refined_<surface>_smse_full; surface black, floor, ceiling, wall, other.
 """
 import glob
 import json
@@ -30,6 +33,11 @@ def main():
             out["reflectance_smse_" + region] = coarse
     if process:
         out["depth_abs_rel_mid"] = round(mean([r["depth"]["mid"]["abs_rel"] for r in rows]), 4)
+    scored, prefix = ("refined", "refined_") if process else ("coarse", "reflectance_")
+    splits = [r["reflectance"][scored].get("smse_by_surface") for r in rows]
+    if all(splits):
+        for surface in splits[0]:
+            out[f"{prefix}{surface}_smse_full"] = round(mean([s[surface]["smse_full"] for s in splits]), 5)
     print(json.dumps(out))
 
 
