@@ -136,15 +136,11 @@ EvalReport evaluate(const EvalFiles& files) {
     }
     const cv::Mat pred = loadReflectance(entry.files.pred);
     requireSameSize(pred, entry.files.pred, gtReflectance, entry.files.gt);
-    ReflectanceScore score{entry.name,
-                           entry.files,
-                           namingFiles(entry.files,
-                                       [&] {
-                                         return RegionScores<double>{
-                                             reflectanceSmse(pred, gtReflectance, Region::Full),
-                                             reflectanceSmse(pred, gtReflectance, Region::Mid)};
-                                       }),
-                           {}};
+    ReflectanceScore score{entry.name, entry.files, {}, {}};
+    score.smse = namingFiles(entry.files, [&] {
+      return RegionScores<double>{reflectanceSmse(pred, gtReflectance, Region::Full),
+                                  reflectanceSmse(pred, gtReflectance, Region::Mid)};
+    });
     if (!gtNormals.empty()) {
       requireSameSize(gtNormals, files.normalGt, gtReflectance, entry.files.gt);
       score.bySurface = reflectanceErrorBySurface(pred, gtReflectance, gtNormals);
