@@ -114,9 +114,13 @@ EvalReport evaluate(const EvalFiles& files) {
                                        depthScores(pred, gt, Region::Mid)};
     });
   }
+  // The true normals score the predicted ones and split the reflectance errors: read once.
+  const cv::Mat gtNormals = files.normalGt.empty() || (!files.normal && files.reflectance.empty())
+                                ? cv::Mat()
+                                : loadNormalMap(files.normalGt);
   if (files.normal) {
     const cv::Mat pred = loadNormalMap(files.normal->pred);
-    const cv::Mat gt = loadNormalMap(files.normal->gt);
+    const cv::Mat& gt = gtNormals;  // files.normal->gt is files.normalGt
     requireSameSize(pred, files.normal->pred, gt, files.normal->gt);
     report.normalMae = namingFiles(*files.normal, [&] {
       return RegionScores<double>{normalMaeDegrees(pred, gt, Region::Full),
@@ -126,9 +130,6 @@ EvalReport evaluate(const EvalFiles& files) {
   // Several predictions often share one ground truth: load it once.
   std::string loadedGtPath;
   cv::Mat gtReflectance;
-  const cv::Mat gtNormals = files.normalGt.empty() || files.reflectance.empty()
-                                ? cv::Mat()
-                                : loadNormalMap(files.normalGt);
   for (const NamedPair& entry : files.reflectance) {
     if (entry.files.gt != loadedGtPath) {
       gtReflectance = loadReflectance(entry.files.gt);

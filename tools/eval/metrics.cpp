@@ -54,19 +54,6 @@ bool isFinite(const cv::Vec3f& v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
 }
 
-// One [0, 1] value per channel, whether the image holds 8-bit codes or floats.
-cv::Mat unitFloat(const cv::Mat& image) {
-  cv::Mat out;
-  if (image.depth() == CV_8U) {
-    image.convertTo(out, CV_32F, 1.0 / 255.0);
-  } else if (image.depth() == CV_32F) {
-    out = image;
-  } else {
-    throw Error("reflectance sMSE: expected 8-bit or float input");
-  }
-  return out;
-}
-
 }  // namespace
 
 DepthScores depthScores(const cv::Mat& pred, const cv::Mat& gt, Region region) {
@@ -138,11 +125,22 @@ double normalMaeDegrees(const cv::Mat& pred, const cv::Mat& gt, Region region) {
   return angleSum / pixels;
 }
 
-double reflectanceScale(const cv::Mat& pred, const cv::Mat& gt, Region region) {
-  requireSameShape(pred, gt, "reflectance sMSE");
-  const cv::Mat p = unitFloat(pred);
-  const cv::Mat g = unitFloat(gt);
-  const RowRange rows = rowsOf(gt, region);
+cv::Mat reflectanceUnits(const cv::Mat& image) {
+  cv::Mat out;
+  if (image.depth() == CV_8U) {
+    image.convertTo(out, CV_32F, 1.0 / 255.0);
+  } else if (image.depth() == CV_32F) {
+    out = image;
+  } else {
+    throw Error("reflectance sMSE: expected 8-bit or float input");
+  }
+  return out;
+}
+
+namespace {
+
+// s = sum(p g) / sum(p^2) over the rows, on [0, 1] values.
+double scaleOf(const cv::Mat& p, const cv::Mat& g, RowRange rows) {
   const int values = g.cols * g.channels();
   double pg = 0, pp = 0;
   for (int v = rows.begin; v < rows.end; ++v) {
@@ -157,12 +155,20 @@ double reflectanceScale(const cv::Mat& pred, const cv::Mat& gt, Region region) {
   return pp > 0 ? pg / pp : 0.0;
 }
 
+}  // namespace
+
+double reflectanceScale(const cv::Mat& pred, const cv::Mat& gt, Region region) {
+  requireSameShape(pred, gt, "reflectance sMSE");
+  return scaleOf(reflectanceUnits(pred), reflectanceUnits(gt), rowsOf(gt, region));
+}
+
 double reflectanceSmse(const cv::Mat& pred, const cv::Mat& gt, Region region) {
-  const double scale = reflectanceScale(pred, gt, region);
-  const cv::Mat p = unitFloat(pred);
-  const cv::Mat g = unitFloat(gt);
+  requireSameShape(pred, gt, "reflectance sMSE");
+  const cv::Mat p = reflectanceUnits(pred);
+  const cv::Mat g = reflectanceUnits(gt);
   const RowRange rows = rowsOf(gt, region);
   const int values = g.cols * g.channels();
+  const double scale = scaleOf(p, g, rows);
   double squaredSum = 0;
   for (int v = rows.begin; v < rows.end; ++v) {
     const float* pr = p.ptr<float>(v);

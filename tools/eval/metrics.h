@@ -30,6 +30,8 @@ double normalMaeDegrees(const cv::Mat& pred, const cv::Mat& gt, Region region);
 double reflectanceSmse(const cv::Mat& pred, const cv::Mat& gt, Region region);
 // The scale s of reflectanceSmse (0 for an all-black prediction, which has no best scale).
 double reflectanceScale(const cv::Mat& pred, const cv::Mat& gt, Region region);
+// Reflectance as [0, 1] floats, from 8-bit codes or floats (as is); throws rig::Error otherwise.
+cv::Mat reflectanceUnits(const cv::Mat& image);
 
 // pred, gt: CV_32FC3 linear HDR maps of one size; pred scaled by least squares to gt, both
 // tone-mapped by clip((x/m)^(1/2.2), 0, 1), m = 99th percentile of gt luminance; PSNR in dB.

@@ -29,12 +29,6 @@ Surface surfaceOf(const float* truth, const cv::Vec3f& normal) {
   return kOther;
 }
 
-cv::Mat unit(const cv::Mat& image) {
-  cv::Mat out;
-  image.convertTo(out, CV_32F, image.depth() == CV_8U ? 1.0 / 255.0 : 1.0);
-  return out;
-}
-
 }  // namespace
 
 std::vector<SurfaceError> reflectanceErrorBySurface(const cv::Mat& pred, const cv::Mat& gt,
@@ -46,7 +40,7 @@ std::vector<SurfaceError> reflectanceErrorBySurface(const cv::Mat& pred, const c
         "reflectance's size");
   }
   if (gt.channels() != 3) throw Error("reflectance by surface: expected RGB reflectance");
-  const cv::Mat p = unit(pred), g = unit(gt);
+  const cv::Mat p = reflectanceUnits(pred), g = reflectanceUnits(gt);
   std::array<double, kSurfaces> pixels{}, truthSum{}, predictionSum{}, squaredSum{};
   for (int v = 0; v < g.rows; ++v) {
     const float* pr = p.ptr<float>(v);

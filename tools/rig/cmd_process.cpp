@@ -163,12 +163,10 @@ int runProcess(int argc, char** argv) {
   settings.refine.pull = static_cast<float>(options.positive("refine-pull"));
   settings.refine.lambdaReflectance = static_cast<float>(options.positive("refine-lambda1"));
   settings.refine.lambdaShading = static_cast<float>(options.positive("refine-lambda2"));
-  if (options.has("refine-unexplained")) {
-    const double clip = options.number("refine-unexplained");
-    if (!(clip == 0 || clip >= 1))
-      throw rig::cli::UsageError("--refine-unexplained must be 0 (off) or >= 1");
-    settings.refine.unexplainedClip = static_cast<float>(clip);
-  }
+  const double clip = options.number("refine-unexplained");
+  if (!(clip == 0 || clip >= 1))
+    throw rig::cli::UsageError("--refine-unexplained must be 0 (off) or >= 1");
+  settings.refine.unexplainedClip = static_cast<float>(clip);
   const std::string unexplainedOn = options.text("refine-unexplained-on");
   using UnexplainedWhere = rig::process::ProcessOptions::UnexplainedWhere;
   if (unexplainedOn == "floors") {
