@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Tests of train.py's objective and its --normal-weight (ctest -L training, when torch is installed)."""
+"""Tests of train.py's objective, its --normal-weight and its --reflectance-only (ctest -L training,
+when torch is installed)."""
 import os
 import sys
 import unittest
@@ -7,6 +8,7 @@ import unittest
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import torch  # noqa: E402
 
+import rnnet_model  # noqa: E402
 import train  # noqa: E402
 
 
@@ -47,6 +49,77 @@ class NormalWeightTest(unittest.TestCase):
         guessed, _, _ = train.training_loss(refl, refl_t, normal, normal_t, 3.0)
         self.assertLess(perfect.item(), guessed.item())
         self.assertAlmostEqual(perfect.item(), -3.0, places=5)  # -N.N* = -1 per pixel, no other term
+
+
+def tiny_model(seed):
+    """train.CONFIG's inputs and bases with narrow nets, BatchNorm statistics made non-trivial."""
+    torch.manual_seed(seed)
+    config = dict(train.CONFIG)
+    config["full"] = {"widths": [4, 4, 8, 8, 8], "out": 4, "blocks": [1, 1, 1, 1]}
+    config["quarter"] = {"widths": [4, 8, 8, 8, 8], "out": 4, "blocks": [1, 1, 1, 1]}
+    model = rnnet_model.RNNet(config)
+    with torch.no_grad():
+        for m in model.modules():
+            if isinstance(m, torch.nn.BatchNorm2d):
+                m.running_mean.uniform_(-0.2, 0.2)
+                m.running_var.uniform_(0.5, 2.0)
+    return model
+
+
+def room_batch(seed):
+    g = torch.Generator().manual_seed(seed)
+    x = torch.rand(2, 7, 128, 256, generator=g)
+    x[:, 4:7] = torch.nn.functional.normalize(x[:, 4:7] - 0.5, dim=1)
+    refl_t = torch.rand(2, 3, 128, 256, generator=g)
+    normal_t = torch.nn.functional.normalize(torch.randn(2, 3, 128, 256, generator=g), dim=1)
+    return x, refl_t, normal_t
+
+
+class ReflectanceOnlyTest(unittest.TestCase):
+    def steps(self, model, trained, count=3):
+        optimizer = torch.optim.Adam(trained, lr=1e-2)
+        for i in range(count):
+            x, refl_t, normal_t = room_batch(10 + i)
+            refl, normal = model(x)
+            loss, _, _ = train.training_loss(refl, refl_t, normal, normal_t, 1.0)
+            optimizer.zero_grad()
+            loss.backward()
+            optimizer.step()
+
+    def test_only_the_reflectance_decoders_learn_and_the_normals_stay(self):
+        model = tiny_model(3)
+        x, _, _ = room_batch(99)
+        model.eval()
+        with torch.no_grad():
+            refl_before, normal_before = model(x)
+        state_before = {k: v.clone() for k, v in model.state_dict().items()}
+        trained = train.hold_all_but_reflectance(model)
+        self.assertFalse(model.training)
+        self.steps(model, trained)
+        with torch.no_grad():
+            refl_after, normal_after = model(x)
+        self.assertTrue(torch.equal(normal_after, normal_before))
+        self.assertGreater((refl_after - refl_before).abs().max().item(), 1e-3)
+        changed = {k for k, v in model.state_dict().items() if not torch.equal(v, state_before[k])}
+        self.assertTrue(changed)
+        for k in changed:  # weights of the reflectance decoders only; no running statistic moves
+            self.assertRegex(k, r"^(full|quarter)\.reflectance\.")
+            self.assertNotIn("running", k)
+
+    def test_a_full_fine_tune_moves_the_normals(self):
+        # The contrast that makes the test above mean something: the same steps on every
+        # parameter, in training mode, change the normals.
+        model = tiny_model(3)
+        x, _, _ = room_batch(99)
+        model.eval()
+        with torch.no_grad():
+            _, normal_before = model(x)
+        model.train()
+        self.steps(model, list(model.parameters()))
+        model.eval()
+        with torch.no_grad():
+            _, normal_after = model(x)
+        self.assertGreater((normal_after - normal_before).abs().max().item(), 1e-3)
 
 
 if __name__ == "__main__":

@@ -77,6 +77,29 @@ def zero_heads(model):
                 decoder.head.bias.zero_()
 
 
+def reflectance_decoder_parameters(model):
+    """The parameters --reflectance-only trains: both nets' reflectance decoders. Neither
+    encoder feeds on them, so the normal output cannot change."""
+    return [q for net in (model.full, model.quarter) for q in net.reflectance.parameters()]
+
+
+def hold_all_but_reflectance(model):
+    """--reflectance-only: only the reflectance decoders learn; the encoders and the normal
+    decoders keep the resumed model's weights, so its normals stay exactly as they were (step
+    3k of docs/rnnet-training.md: every full fine-tune cost the lrg360 bedroom its normals,
+    and a heavier normal loss did not hold them). The whole model stays in eval mode, so every
+    BatchNorm normalises with its running statistics: the trained function is the exported one
+    (the model file folds BatchNorm with those statistics), and the frozen part's statistics do
+    not drift. Returns the parameters to optimise."""
+    for q in model.parameters():
+        q.requires_grad_(False)
+    trained = reflectance_decoder_parameters(model)
+    for q in trained:
+        q.requires_grad_(True)
+    model.eval()
+    return trained
+
+
 def save(path, model, extra):
     tmp = path + ".tmp"
     torch.save({"config": model.config, "state_dict": model.state_dict(), **extra}, tmp)
@@ -121,7 +144,12 @@ def main():
                         "lrg360 bedroom's normals in step 3k of docs/rnnet-training.md)")
     p.add_argument("--tone-width", type=float, nargs=2, default=[1.5, 2.1], metavar=("LOW", "HIGH"),
                    help="range of the filmic curve's width, stops")
+    p.add_argument("--reflectance-only", action="store_true",
+                   help="train the reflectance decoders only, all BatchNorms on their running "
+                        "statistics: the normals stay the resumed model's (needs --resume)")
     args = p.parse_args()
+    if args.reflectance_only and not args.resume:
+        p.error("--reflectance-only needs --resume (a model whose normals to keep)")
     torch.set_num_threads(args.threads)
     torch.manual_seed(args.seed)
     os.makedirs(args.out, exist_ok=True)
@@ -131,8 +159,12 @@ def main():
     zero_heads(model)
     if args.resume:
         model.load_state_dict(torch.load(args.resume, map_location="cpu")["state_dict"])
-    model.train()
-    optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
+    if args.reflectance_only:
+        trained = hold_all_but_reflectance(model)
+    else:
+        model.train()
+        trained = list(model.parameters())
+    optimizer = torch.optim.Adam(trained, lr=args.lr)
     try:
         pool = dataset.RoomPool(args.data, args.weights)
     except ValueError as e:
@@ -169,6 +201,8 @@ def main():
                                                       tone_width_range=args.tone_width,
                                                       patch_probability=args.patch,
                                                       depth_error_probability=args.depth_errors)
+        # With --reflectance-only autograd records the reflectance decoders alone (nothing
+        # else requires a gradient), so the normal loss is only logged.
         refl, normal = model(x)
         loss, lr_loss, ln_loss = training_loss(refl, refl_t, normal, normal_t, args.normal_weight)
         optimizer.zero_grad()
