@@ -2,6 +2,7 @@
 """Tests of train.py's objective, its --normal-weight and its --reflectance-only (ctest -L training,
 when torch is installed)."""
 import os
+import subprocess
 import sys
 import unittest
 
@@ -75,6 +76,13 @@ def room_batch(seed):
     return x, refl_t, normal_t
 
 
+def eval_outputs(model, x):
+    """(reflectance, normal) of the model in eval mode, without a graph."""
+    model.eval()
+    with torch.no_grad():
+        return model(x)
+
+
 class ReflectanceOnlyTest(unittest.TestCase):
     def steps(self, model, trained, count=3):
         optimizer = torch.optim.Adam(trained, lr=1e-2)
@@ -89,15 +97,13 @@ class ReflectanceOnlyTest(unittest.TestCase):
     def test_only_the_reflectance_decoders_learn_and_the_normals_stay(self):
         model = tiny_model(3)
         x, _, _ = room_batch(99)
-        model.eval()
-        with torch.no_grad():
-            refl_before, normal_before = model(x)
+        refl_before, normal_before = eval_outputs(model, x)
         state_before = {k: v.clone() for k, v in model.state_dict().items()}
+        model.train()  # as train.py leaves it before choosing what to train
         trained = train.hold_all_but_reflectance(model)
         self.assertFalse(model.training)
         self.steps(model, trained)
-        with torch.no_grad():
-            refl_after, normal_after = model(x)
+        refl_after, normal_after = eval_outputs(model, x)
         self.assertTrue(torch.equal(normal_after, normal_before))
         self.assertGreater((refl_after - refl_before).abs().max().item(), 1e-3)
         changed = {k for k, v in model.state_dict().items() if not torch.equal(v, state_before[k])}
@@ -111,15 +117,19 @@ class ReflectanceOnlyTest(unittest.TestCase):
         # parameter, in training mode, change the normals.
         model = tiny_model(3)
         x, _, _ = room_batch(99)
-        model.eval()
-        with torch.no_grad():
-            _, normal_before = model(x)
+        _, normal_before = eval_outputs(model, x)
         model.train()
         self.steps(model, list(model.parameters()))
-        model.eval()
-        with torch.no_grad():
-            _, normal_after = model(x)
+        _, normal_after = eval_outputs(model, x)
         self.assertGreater((normal_after - normal_before).abs().max().item(), 1e-3)
+
+    def test_without_a_model_to_resume_it_is_one_clear_error(self):
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "train.py")
+        run = subprocess.run([sys.executable, script, "--data", "/nonexistent", "--out", "/nonexistent/out",
+                              "--reflectance-only"], capture_output=True, text=True)
+        self.assertEqual(run.returncode, 2)
+        self.assertIn("--reflectance-only needs --resume", run.stderr)
+        self.assertFalse(os.path.exists("/nonexistent/out"))
 
 
 if __name__ == "__main__":

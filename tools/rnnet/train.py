@@ -77,12 +77,6 @@ def zero_heads(model):
                 decoder.head.bias.zero_()
 
 
-def reflectance_decoder_parameters(model):
-    """The parameters --reflectance-only trains: both nets' reflectance decoders. Neither
-    encoder feeds on them, so the normal output cannot change."""
-    return [q for net in (model.full, model.quarter) for q in net.reflectance.parameters()]
-
-
 def hold_all_but_reflectance(model):
     """--reflectance-only: only the reflectance decoders learn; the encoders and the normal
     decoders keep the resumed model's weights, so its normals stay exactly as they were (step
@@ -90,10 +84,11 @@ def hold_all_but_reflectance(model):
     and a heavier normal loss did not hold them). The whole model stays in eval mode, so every
     BatchNorm normalises with its running statistics: the trained function is the exported one
     (the model file folds BatchNorm with those statistics), and the frozen part's statistics do
-    not drift. Returns the parameters to optimise."""
+    not drift. Returns the parameters to optimise: both nets' reflectance decoders, which
+    nothing on the normals' path reads."""
     for q in model.parameters():
         q.requires_grad_(False)
-    trained = reflectance_decoder_parameters(model)
+    trained = [q for net in (model.full, model.quarter) for q in net.reflectance.parameters()]
     for q in trained:
         q.requires_grad_(True)
     model.eval()
