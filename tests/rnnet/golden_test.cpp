@@ -1,5 +1,6 @@
-// The C++ float path against PyTorch's outputs for the committed tiny model
-// (tools/rnnet/make_golden.py).
+// The C++ float path against PyTorch's outputs for the committed tiny models
+// (tools/rnnet/make_golden.py): one net, and an ensemble of two reflectance decoders on its
+// encoder whose reflectances the graph averages (tools/rnnet/merge_reflectance.py).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,8 +15,8 @@
 namespace rig::rnnet {
 namespace {
 
-nlohmann::json readGolden() {
-  std::ifstream in(test::dataDir() + "/tiny_golden.json");
+nlohmann::json readGolden(const std::string& name) {
+  std::ifstream in(test::dataDir() + "/" + name + "_golden.json");
   return nlohmann::json::parse(in);
 }
 
@@ -40,9 +41,9 @@ void expectMatches(const Tensor& t, const nlohmann::json& golden, const char* wh
   EXPECT_NEAR(sumAbs / pixels, golden.at("sum_abs").get<double>() / pixels, 1e-5) << what;
 }
 
-TEST(RnnetGolden, FloatPathMatchesPyTorch) {
-  const nlohmann::json golden = readGolden();
-  const Model model = Model::load(test::dataDir() + "/tiny.rnnet");
+void expectFloatPathMatchesPyTorch(const std::string& name) {
+  const nlohmann::json golden = readGolden(name);
+  const Model model = Model::load(test::dataDir() + "/" + name + ".rnnet");
   ASSERT_FALSE(model.isInt8());
   const Tensor input = test::goldenInput(golden.at("height"), golden.at("width"));
   RunOptions options;
@@ -52,6 +53,16 @@ TEST(RnnetGolden, FloatPathMatchesPyTorch) {
   ASSERT_EQ(normal.channels, 3);
   expectMatches(reflectance, golden.at("reflectance"), "reflectance");
   expectMatches(normal, golden.at("normal"), "normal");
+}
+
+TEST(RnnetGolden, FloatPathMatchesPyTorch) { expectFloatPathMatchesPyTorch("tiny"); }
+
+TEST(RnnetGolden, EnsembleFloatPathMatchesPyTorch) {
+  const Model ensemble = Model::load(test::dataDir() + "/tiny_ensemble.rnnet");
+  int sigmoids = 0;
+  for (const Node& n : ensemble.graph().nodes) sigmoids += n.op == OpType::Sigmoid;
+  EXPECT_EQ(sigmoids, 2);  // both members' reflectances, averaged after their sigmoids
+  expectFloatPathMatchesPyTorch("tiny_ensemble");
 }
 
 TEST(RnnetGolden, ThreadCountDoesNotChangeTheFloatResult) {

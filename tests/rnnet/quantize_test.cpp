@@ -142,6 +142,29 @@ TEST_F(QuantizeTest, Int8StaysCloseToFloat) {
   EXPECT_GT(d.reflectanceRelMse, 0.0);
 }
 
+TEST(QuantizeEnsemble, DecodersAreInt8AndTheirMeanStaysFloatAndClose) {
+  // tools/rnnet/merge_reflectance.py's nets: several reflectance decoders per net, averaged
+  // after their sigmoids by a 1x1 convolution outside both nets.
+  const Model floatModel = Model::load(test::dataDir() + "/tiny_ensemble.rnnet");
+  const Tensor input = test::goldenInput(128, 256);
+  const Model int8Model = Model::fromGraph(quantizeGraph(floatModel, {input, variant(input)}, 2));
+  int floatHeads = 0, floatConvs = 0;
+  for (const Node& n : int8Model.graph().nodes) {
+    if (n.op != OpType::Conv) continue;
+    if (!n.quantized) ++floatConvs;
+    if (n.quantized && n.floatOutput) ++floatHeads;
+  }
+  EXPECT_EQ(floatHeads, 6);  // two reflectance heads and a normal head in each net
+  EXPECT_TRUE(int8Model.isInt8());
+  EXPECT_EQ(floatConvs, 1);  // the mean
+  const Difference d = compare(int8Model.runTensor(input, {}), floatModel.runTensor(input, {}));
+  std::printf("int8 vs float (tiny random ensemble): normal %.3f deg, reflectance rel. MSE %.5f\n",
+              d.normalDegrees, d.reflectanceRelMse);
+  EXPECT_LT(d.normalDegrees, 3.5);
+  EXPECT_LT(d.reflectanceRelMse, 1e-4);
+  EXPECT_GT(d.reflectanceRelMse, 0.0);
+}
+
 TEST_F(QuantizeTest, Int8StaysCloseToFloatOnARealScene) {
   // lrg360 bedroom (RGB + ground-truth depth) at 128 x 256; calibration did not see it.
   // Measured 1.29 deg and 1e-5; the same tolerances as the golden input.

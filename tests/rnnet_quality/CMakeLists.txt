@@ -14,7 +14,7 @@ rig_add_test(rnnet_shipped_quality_tests
 target_link_libraries(rnnet_shipped_quality_tests PRIVATE rig_shipped_models)
 
 # The training data's augmentations (tools/rnnet/test_dataset.py), checkpoint averaging, model
-# import and the training objective (--normal-weight), label "training": only where
+# import, the training objective (--normal-weight) and decoder ensembles, label "training": only where
 # Python with torch is installed (the training tools' own dependency, not the firmware's).
 find_program(RIG_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(RIG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
@@ -37,5 +37,8 @@ if(RIG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
     add_test(NAME RnnetTraining.TrainingLoss
       COMMAND ${RIG_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/rnnet/test_train_loss.py)
     set_tests_properties(RnnetTraining.TrainingLoss PROPERTIES LABELS training)
+    add_test(NAME RnnetTraining.MergeReflectance
+      COMMAND ${RIG_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/rnnet/test_merge_reflectance.py)
+    set_tests_properties(RnnetTraining.MergeReflectance PROPERTIES LABELS training)
   endif()
 endif()

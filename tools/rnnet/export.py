@@ -108,10 +108,10 @@ class RawOutputs(torch.nn.Module):
         self.model = model
 
     def forward(self, x):
-        r, n = self.model.raw(x)
+        reflectance, n = self.model.outputs(x)
         # sqrt(|n|^2 + eps^2) instead of clamp(|n|, eps): OpenCV 4.6 cannot import opset-11 Clip.
         norm = torch.sqrt((n * n).sum(dim=1, keepdim=True) + rnnet_model.NORMAL_EPS ** 2)
-        return torch.sigmoid(r), n / norm
+        return reflectance, n / norm
 
 
 def export_onnx(model, path, h, w):

@@ -4,6 +4,10 @@ PyTorch's outputs for a formula-defined 4 x 128 x 256 input (the C++ test rebuil
 input from the same formula, so only the model and sampled outputs are committed).
 
   /usr/bin/python3 tools/rnnet/make_golden.py --out tests/rnnet/data
+  /usr/bin/python3 tools/rnnet/make_golden.py --out tests/rnnet/data --members 2 --seed 6
+
+With --members N > 1 the net has N reflectance decoders whose reflectances it averages
+(merge_reflectance.py), written as tiny_ensemble.rnnet and tiny_ensemble_golden.json.
 """
 import argparse
 import json
@@ -44,17 +48,23 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=4)
+    p.add_argument("--members", type=int, default=1, help="reflectance decoders")
     args = p.parse_args()
     torch.set_grad_enabled(False)
     os.makedirs(args.out, exist_ok=True)
-    model = rnnet_model.RNNet(export.PRESETS["tiny"])
+    config = dict(export.PRESETS["tiny"])
+    name = "tiny"
+    if args.members > 1:
+        config["reflectance_members"] = args.members
+        name = "tiny_ensemble"
+    model = rnnet_model.RNNet(config)
     export.randomize(model, args.seed)
     model.eval()
-    export.export_model_file(model, os.path.join(args.out, "tiny.rnnet"))
+    export.export_model_file(model, os.path.join(args.out, name + ".rnnet"))
     reflectance, normal = model(golden_input(HEIGHT, WIDTH))
     golden = {"height": HEIGHT, "width": WIDTH, "seed": args.seed, "torch": torch.__version__,
               "reflectance": summary(reflectance), "normal": summary(normal)}
-    with open(os.path.join(args.out, "tiny_golden.json"), "w") as f:
+    with open(os.path.join(args.out, name + "_golden.json"), "w") as f:
         json.dump(golden, f)
 
 

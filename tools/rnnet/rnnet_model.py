@@ -102,7 +102,7 @@ class Decoder(nn.Module):
 
 
 class UNet(nn.Module):
-    def __init__(self, cfg, cin=4):
+    def __init__(self, cfg, cin=4, reflectance_members=1):
         super().__init__()
         w = cfg["widths"]
         self.stem = ConvBN(cin, w[0], 7, 2, relu=True)
@@ -116,9 +116,12 @@ class UNet(nn.Module):
                 c = width
             self.stages.append(nn.Sequential(*blocks))
         self.reflectance = Decoder(w, cfg["out"])
+        # An ensemble's further reflectance decoders on the same encoder (merge_reflectance.py).
+        self.reflectance_more = nn.ModuleList(Decoder(w, cfg["out"]) for _ in range(reflectance_members - 1))
         self.normal = Decoder(w, cfg["out"])
 
-    def forward(self, x):
+    def encode(self, x):
+        """The skip features of every level, shallow to deep."""
         s = self.stem(x)
         features = [s]
         if ZERO_PAD_WIDTH:
@@ -128,7 +131,13 @@ class UNet(nn.Module):
         for stage in self.stages:
             y = stage(y)
             features.append(y)
-        return self.reflectance(features), self.normal(features)
+        return features
+
+    def forward(self, x):
+        """([pre-activation reflectance of every member], pre-activation normal)."""
+        features = self.encode(x)
+        decoders = [self.reflectance, *self.reflectance_more]
+        return [d(features) for d in decoders], self.normal(features)
 
 
 def viewing_directions(h, w, device=None):
@@ -146,8 +155,11 @@ class RNNet(nn.Module):
         super().__init__()
         self.config = config
         cin = config.get("input_channels", 4)
-        self.full = UNet(config["full"], cin)
-        self.quarter = UNet(config["quarter"], cin)
+        # An ensemble of reflectance decoders on one encoder: forward() averages their
+        # reflectances (after the sigmoid); tools/rnnet/merge_reflectance.py builds it.
+        members = config.get("reflectance_members", 1)
+        self.full = UNet(config["full"], cin, members)
+        self.quarter = UNet(config["quarter"], cin, members)
         self.register_buffer("input_scale", torch.tensor(config["input_scale"]).view(1, cin, 1, 1))
         self.register_buffer("input_shift", torch.tensor(config["input_shift"]).view(1, cin, 1, 1))
         # Optional {"channels": [c0, c1, c2], "gain": g}: g * those raw input channels (a normal
@@ -158,8 +170,8 @@ class RNNet(nn.Module):
         # + o are added to the reflectance before the sigmoid (a start from the colour image).
         self.reflectance_base = config.get("reflectance_base")
 
-    def raw(self, x):
-        """Pre-activation (reflectance, normal), both (n, 3, h, w)."""
+    def raw_members(self, x):
+        """Pre-activation ([reflectance of every member], normal), each (n, 3, h, w)."""
         raw_input = x
         x = x * self.input_scale + self.input_shift
         r1, n1 = self.full(x)
@@ -168,15 +180,32 @@ class RNNet(nn.Module):
         n = up4(nq) + n1
         if self.normal_base:
             n = n + self.normal_base["gain"] * raw_input[:, self.normal_base["channels"]]
-        r = up4(rq) + r1
-        if self.reflectance_base:
-            b = self.reflectance_base
-            r = r + b["gain"] * raw_input[:, b["channels"]] + b["offset"]
-        return r, n
+        members = []
+        for full, quarter in zip(r1, rq):
+            r = up4(quarter) + full
+            if self.reflectance_base:
+                b = self.reflectance_base
+                r = r + b["gain"] * raw_input[:, b["channels"]] + b["offset"]
+            members.append(r)
+        return members, n
+
+    def raw(self, x):
+        """Pre-activation (reflectance, normal) of a single-decoder net (what training fits)."""
+        members, n = self.raw_members(x)
+        if len(members) != 1:
+            raise ValueError("raw(): the net has %d reflectance decoders; use outputs()" % len(members))
+        return members[0], n
+
+    def outputs(self, x):
+        """(reflectance: the members' mean after the sigmoid, pre-normalisation normal)."""
+        members, n = self.raw_members(x)
+        reflectance = torch.sigmoid(members[0])
+        for r in members[1:]:
+            reflectance = reflectance + torch.sigmoid(r)
+        return reflectance / len(members) if len(members) > 1 else reflectance, n
 
     def forward(self, x):
-        r, n = self.raw(x)
-        reflectance = torch.sigmoid(r)
+        reflectance, n = self.outputs(x)
         n = n / torch.clamp(torch.linalg.norm(n, dim=1, keepdim=True), min=NORMAL_EPS)
         d = viewing_directions(x.shape[2], x.shape[3], x.device)
         facing = torch.where((n * d).sum(dim=1, keepdim=True) > 0, -1.0, 1.0)
@@ -243,7 +272,7 @@ class GraphEmitter:
             for block in stage:
                 y = self.block(y, block)
             features.append(y)
-        r = self.decoder(features, m.reflectance)
+        r = [self.decoder(features, d) for d in (m.reflectance, *m.reflectance_more)]
         n = self.decoder(features, m.normal)
         for node in self.nodes[first:]:
             node["net"] = name
@@ -255,7 +284,8 @@ class GraphEmitter:
         r1, n1 = self.unet(x, model.full, "full")
         q = self.node("avgpool", [x], k=4)
         rq, nq = self.unet(q, model.quarter, "quarter")
-        r = self.node("add", [self.node("upsample", [rq], factor=4), r1], relu=False)
+        members = [self.node("add", [self.node("upsample", [quarter], factor=4), full], relu=False)
+                   for full, quarter in zip(r1, rq)]
         n = self.node("add", [self.node("upsample", [nq], factor=4), n1], relu=False)
         cin = model.input_scale.shape[1]
 
@@ -269,8 +299,16 @@ class GraphEmitter:
         if model.normal_base:
             n = self.node("add", [n, base(model.normal_base)], relu=False)
         if model.reflectance_base:
-            r = self.node("add", [r, base(model.reflectance_base)], relu=False)
-        r = self.node("sigmoid", [r])
+            reflectance_base = base(model.reflectance_base)
+            members = [self.node("add", [r, reflectance_base], relu=False) for r in members]
+        members = [self.node("sigmoid", [r]) for r in members]
+        r = members[0]
+        for other in members[1:]:
+            r = self.node("add", [r, other], relu=False)
+        if len(members) > 1:
+            # The mean: a fixed 1x1 float convolution by 1 / members (outside both nets, so the
+            # quantizer leaves it and the sum before it in float).
+            r = self.conv(r, torch.eye(3).view(3, 1, 1, 3) / len(members), torch.zeros(3), 1, False)
         n = self.node("normalize_facing", [n], eps=NORMAL_EPS)
         return {"values": self.next_value, "input": 0, "input_channels": cin,
                 "outputs": {"reflectance": r, "normal": n}, "nodes": self.nodes}
@@ -289,7 +327,7 @@ def count_macs(model, h, w):
 
     handles = [m.register_forward_hook(hook) for m in model.modules() if isinstance(m, nn.Conv2d)]
     with torch.no_grad():
-        model.raw(torch.zeros(1, model.input_scale.shape[1], h, w))
+        model.outputs(torch.zeros(1, model.input_scale.shape[1], h, w))
     for handle in handles:
         handle.remove()
     return total[0]
