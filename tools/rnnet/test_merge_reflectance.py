@@ -12,24 +12,14 @@ import torch  # noqa: E402
 
 import merge_reflectance  # noqa: E402
 import rnnet_model  # noqa: E402
-import train  # noqa: E402
+import test_train_loss  # noqa: E402  (its tiny model)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def tiny_checkpoint(seed):
-    """train.CONFIG's inputs and bases with narrow nets and non-trivial BatchNorm statistics."""
-    torch.manual_seed(seed)
-    config = dict(train.CONFIG)
-    config["full"] = {"widths": [4, 4, 8, 8, 8], "out": 4, "blocks": [1, 1, 1, 1]}
-    config["quarter"] = {"widths": [4, 8, 8, 8, 8], "out": 4, "blocks": [1, 1, 1, 1]}
-    model = rnnet_model.RNNet(config)
-    with torch.no_grad():
-        for m in model.modules():
-            if isinstance(m, torch.nn.BatchNorm2d):
-                m.running_mean.uniform_(-0.2, 0.2)
-                m.running_var.uniform_(0.5, 2.0)
-    return {"config": config, "state_dict": model.state_dict()}
+    model = test_train_loss.tiny_model(seed)
+    return {"config": model.config, "state_dict": model.state_dict()}
 
 
 def decoder_fine_tune(base, seed):
