@@ -120,8 +120,8 @@ class UNet(nn.Module):
         self.reflectance_more = nn.ModuleList(Decoder(w, cfg["out"]) for _ in range(reflectance_members - 1))
         self.normal = Decoder(w, cfg["out"])
 
-    def encode(self, x):
-        """The skip features of every level, shallow to deep."""
+    def forward(self, x):
+        """([pre-activation reflectance of every member], pre-activation normal)."""
         s = self.stem(x)
         features = [s]
         if ZERO_PAD_WIDTH:
@@ -131,11 +131,6 @@ class UNet(nn.Module):
         for stage in self.stages:
             y = stage(y)
             features.append(y)
-        return features
-
-    def forward(self, x):
-        """([pre-activation reflectance of every member], pre-activation normal)."""
-        features = self.encode(x)
         decoders = [self.reflectance, *self.reflectance_more]
         return [d(features) for d in decoders], self.normal(features)
 
@@ -189,20 +184,10 @@ class RNNet(nn.Module):
             members.append(r)
         return members, n
 
-    def raw(self, x):
-        """Pre-activation (reflectance, normal) of a single-decoder net (what training fits)."""
-        members, n = self.raw_members(x)
-        if len(members) != 1:
-            raise ValueError("raw(): the net has %d reflectance decoders; use outputs()" % len(members))
-        return members[0], n
-
     def outputs(self, x):
         """(reflectance: the members' mean after the sigmoid, pre-normalisation normal)."""
         members, n = self.raw_members(x)
-        reflectance = torch.sigmoid(members[0])
-        for r in members[1:]:
-            reflectance = reflectance + torch.sigmoid(r)
-        return reflectance / len(members) if len(members) > 1 else reflectance, n
+        return sum(torch.sigmoid(r) for r in members) / len(members), n
 
     def forward(self, x):
         reflectance, n = self.outputs(x)
