@@ -97,6 +97,9 @@ int runSynth(int argc, char** argv) {
       .flag("specular",
             "add clear-coat reflections (a sheen on everything, glossy floors and furniture); "
             "top.exr then exceeds reflectance x shading")
+      .flag("sun",
+            "sunlight through the windows: sharp bright patches in the ground-truth shading "
+            "(rooms without a window get none; scene.json says)")
       .value("size", "HxW", "equirect size of every image, W = 2H", "512x1024")
       .value("baseline", "M", "bottom camera at (0, M, 0) metres below the top one", "0.2")
       .value("exposure", "E",
@@ -130,6 +133,7 @@ int runSynth(int argc, char** argv) {
     throw UsageError(std::string("--style: ") + e.what());
   }
   synth.specular = options.flagSet("specular");
+  synth.sun = options.flagSet("sun");
   const cv::Size size = options.equirectSize("size");
   if (size.height < 8) throw UsageError("--size: height must be at least 8");
   synth.width = size.width;

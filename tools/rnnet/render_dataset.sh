@@ -1,9 +1,10 @@
 #!/bin/bash
 # Renders RN-Net training/validation rooms with `rig synth` (one folder per seed, skips finished ones).
-# usage: render_dataset.sh RIG OUTDIR FIRST_SEED LAST_SEED [SIZE] [SUPERSAMPLE] [stereo|mono] [STYLE] [matte|specular]
+# usage: render_dataset.sh RIG OUTDIR FIRST_SEED LAST_SEED [SIZE] [SUPERSAMPLE] [stereo|mono] [STYLE] [matte|specular|matte-sun|specular-sun]
 # STYLE is rig synth --style: classic (default), dark (dark modern interiors), classroom or noir (dark with
 # floor-to-ceiling wardrobes, mostly black furniture); "specular"
-# renders with rig synth --specular (clear-coat reflections; default matte).
+# renders with rig synth --specular (clear-coat reflections; default matte); "matte-sun" and
+# "specular-sun" add rig synth --sun (sun patches through the windows, in the true shading).
 # With "stereo", bottom.png is kept and our own stereo depth of the pair (`rig depth`, what
 # `rig process` feeds RN-Net) is written as depth_stereo.exr: training can take it as input
 # (train.py --stereo) and tools/rnnet/evaluate_process.sh scores rig process end to end.
@@ -17,7 +18,9 @@ finish_flag=()
 case "$finish" in
   matte) ;;
   specular) finish_flag=(--specular) ;;
-  *) echo "render_dataset.sh: finish '$finish' is not matte or specular" >&2; exit 2 ;;
+  matte-sun) finish_flag=(--sun) ;;
+  specular-sun) finish_flag=(--specular --sun) ;;
+  *) echo "render_dataset.sh: finish '$finish' is not matte, specular, matte-sun or specular-sun" >&2; exit 2 ;;
 esac
 mkdir -p "$out"
 for ((seed = first; seed <= last; seed++)); do

@@ -14,6 +14,7 @@ add_library(rig_synth
   room_style.cpp
   scene.cpp
   specular_finish.cpp
+  sunlight.cpp
   synth.cpp
 )
 target_link_libraries(rig_synth PUBLIC rig_core Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

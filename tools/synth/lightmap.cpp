@@ -6,6 +6,7 @@
 
 #include "pipeline/core/parallel_for.h"
 #include "tools/synth/noise.h"
+#include "tools/synth/sunlight.h"
 
 namespace rig::synth {
 
@@ -88,6 +89,7 @@ LightMap::LightMap(const Scene& scene, const LightMapSettings& settings) : scene
     albedo_[i] = surfaceAlbedo(scene_, at, texel).cast<float>();
     direct_[i] = directAt(fine_.point[i], fine_.normal[i], settings.lightSamplesPerAxis);
   });
+  if (scene_.sun) addSun(settings.threads);
   const int m = static_cast<int>(coarse_.point.size());
   indirect_.assign(m, Eigen::Vector3f::Zero());
   const std::vector<Eigen::Vector3d> directions = gatherDirections(settings.gatherDirections);
@@ -114,6 +116,30 @@ LightMap::LightMap(const Scene& scene, const LightMapSettings& settings) : scene
     for (int i = 0; i < m; ++i) indirect_[i] += next[i];
     previous = next;
   }
+}
+
+void LightMap::addSun(int threads) {
+  const Sun& sun = *scene_.sun;
+  const int n = static_cast<int>(fine_.point.size());
+  if (n == 0) return;
+  // The sun's strength is relative to the room's own light, so a patch stands out by the same
+  // factor in a dim room as in a bright one: the median direct shading of the walls, floor and
+  // ceiling (furniture texels, many of them hidden faces, would pull the median to zero).
+  std::vector<float> luminance;
+  for (int i = 0; i < n; ++i) {
+    if (!isShell(scene_.primitives[fine_.primitive[i]])) continue;
+    luminance.push_back(direct_[i].dot(Eigen::Vector3f(0.2126f, 0.7152f, 0.0722f)));
+  }
+  const auto middle = luminance.begin() + luminance.size() / 2;
+  std::nth_element(luminance.begin(), middle, luminance.end());
+  const float median = luminance.empty() ? 1e-3f : std::max(*middle, 1e-4f);
+  sunShading_ = sun.colour * static_cast<float>(sun.strength * median);
+  parallelFor(n, threads, 64, [&](int i) {
+    const double cosine = -fine_.normal[i].dot(sun.direction);
+    if (cosine <= 0.0) return;
+    if (!sunReaches(scene_, fine_.point[i] + kRayOffset * fine_.normal[i])) return;
+    direct_[i] += static_cast<float>(cosine) * sunShading_;
+  });
 }
 
 LightMap::Layout LightMap::layOut(double roomTexel, double objectTexel) const {

@@ -36,6 +36,8 @@ class LightMap {
   Eigen::Vector3f directShading(const Hit& hit) const;
   int directTexels() const { return static_cast<int>(fine_.point.size()); }
   int indirectTexels() const { return static_cast<int>(coarse_.point.size()); }
+  // Shading the sun gives a surface facing it (S = E / pi); zero without Scene::sun.
+  Eigen::Vector3f sunShading() const { return sunShading_; }
 
  private:
   struct Patch {
@@ -52,6 +54,9 @@ class LightMap {
     Eigen::Vector3f lookup(const std::vector<Eigen::Vector3f>& layer, const Hit& hit) const;
   };
   Layout layOut(double roomTexel, double objectTexel) const;
+  // Adds Scene::sun to the direct light of every texel it reaches (before the bounces, so its
+  // patches also light the room indirectly).
+  void addSun(int threads);
   Eigen::Vector3f directAt(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
                            int samplesPerAxis) const;
 
@@ -59,6 +64,7 @@ class LightMap {
   Layout fine_, coarse_;
   std::vector<Eigen::Vector3f> albedo_, direct_;  // on fine_
   std::vector<Eigen::Vector3f> indirect_;         // on coarse_, all bounces
+  Eigen::Vector3f sunShading_ = Eigen::Vector3f::Zero();
 };
 
 // Albedo of a hit from its material (emitters: 1, see renderer.h), band-limited to a sample

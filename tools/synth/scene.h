@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,8 +43,21 @@ struct Light {
   int primitive = -1;
 };
 
+// Sunlight through the windows (rig synth --sun, sunlight.h): a distant light whose parallel
+// rays enter only through window glass, so it lights sharp patches the near-field model of
+// rig process cannot explain from the panorama (the sun itself is never in view).
+struct Sun {
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitY();  // unit, the way the light travels
+  Eigen::Vector3f colour = Eigen::Vector3f::Ones();      // max channel 1
+  // Shading at normal incidence as a multiple of the median direct shading of the room's
+  // texels (the light map resolves it to absolute units: LightMap::sunShading).
+  double strength = 4.0;
+  int window = -1;  // index into Scene::lights of the window it was aimed through
+};
+
 struct Scene {
   Room room;
+  std::optional<Sun> sun;
   std::vector<Material> materials;
   std::vector<Primitive> primitives;
   std::vector<SceneObject> objects;

@@ -18,6 +18,7 @@
 #include "pipeline/core/image_io.h"
 #include "pipeline/core/normal_codec.h"
 #include "tools/synth/specular_finish.h"
+#include "tools/synth/sunlight.h"
 
 namespace rig::synth {
 
@@ -155,6 +156,7 @@ SynthResult synthesize(const SynthOptions& options) {
     applyDarkInteriorStyle(*result.scene, options.seed, noir ? kNoirBlackShare : kDarkBlackShare);
   }
   if (options.specular) applySpecularFinish(*result.scene, options.seed);
+  if (options.sun) addSunThroughWindow(*result.scene, options.seed);
   Scene& scene = *result.scene;
   if (options.board) {
     addBoard(scene, *options.board);
@@ -268,6 +270,15 @@ json sceneJson(const SynthResult& result, const SynthOptions& options) {
     lights.push_back(l);
   }
   j["lights"] = lights;
+  if (scene.sun) {
+    const Sun& sun = *scene.sun;
+    j["sun"] = {{"direction", toJson(sun.direction)},
+                {"through_window_light", sun.window},
+                {"strength_over_median_direct_shading", sun.strength},
+                {"shading", toJson(result.lightMap->sunShading())}};
+  } else {
+    j["sun"] = nullptr;  // not asked for, or the room has no window
+  }
   json objects = json::array();
   std::vector<int> primitiveCount(scene.objects.size(), 0);
   for (const Primitive& p : scene.primitives) {

@@ -1,0 +1,58 @@
+// Sunlight through the windows (see sunlight.h).
+#include "tools/synth/sunlight.h"
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "tools/synth/material.h"
+
+namespace rig::synth {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool isWindow(const Scene& scene, int primitive) {
+  for (const Light& light : scene.lights) {
+    if (light.primitive == primitive) return light.type == "window";
+  }
+  return false;
+}
+
+}  // namespace
+
+bool addSunThroughWindow(Scene& scene, uint32_t seed) {
+  std::vector<int> windows;
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    if (scene.lights[i].type == "window") windows.push_back(static_cast<int>(i));
+  }
+  if (windows.empty()) return false;
+  std::mt19937 rng(seed * 2654435761u + 0x5u);
+  Sun sun;
+  sun.window = windows[std::uniform_int_distribution<int>(0, windows.size() - 1)(rng)];
+  const Primitive& glass = scene.primitives[scene.lights[sun.window].primitive];
+  // The glass faces into the room (+z of its frame); y is down in the camera frame.
+  Eigen::Vector3d inward = glass.rotation.col(2);
+  inward.y() = 0.0;
+  inward.normalize();
+  const double azimuth = uniform(rng, -60.0, 60.0) * kPi / 180.0;
+  const double elevation = uniform(rng, 5.0, 40.0) * kPi / 180.0;
+  const Eigen::Vector3d down = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d side = down.cross(inward).normalized();
+  const Eigen::Vector3d horizontal = std::cos(azimuth) * inward + std::sin(azimuth) * side;
+  sun.direction = (std::cos(elevation) * horizontal + std::sin(elevation) * down).normalized();
+  sun.colour = Eigen::Vector3f(1.f, static_cast<float>(uniform(rng, 0.85, 0.95)),
+                               static_cast<float>(uniform(rng, 0.7, 0.85)));
+  sun.strength = uniform(rng, 2.5, 8.0);
+  scene.sun = sun;
+  return true;
+}
+
+bool sunReaches(const Scene& scene, const Eigen::Vector3d& origin) {
+  if (!scene.sun) return false;
+  const auto hit = scene.bvh.closestHit({origin, -scene.sun->direction}, 1e-6, 1e30);
+  return hit && isWindow(scene, hit->primitive);
+}
+
+}  // namespace rig::synth
