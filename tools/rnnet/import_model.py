@@ -3,8 +3,8 @@
 and export.py --checkpoint read), so a shipped model can be fine-tuned after its checkpoint is
 gone (a new machine starts without /work/data).
 
-  /usr/bin/python3 tools/rnnet/import_model.py --model models/rnnet-v7-float.rnm \
-      --calib /work/data/synth-heldout --count 8 --out /work/data/v7.pt
+  /usr/bin/python3 tools/rnnet/import_model.py --model models/rnnet-v8-float.rnm \
+      --calib /work/data/synth-heldout --count 8 --out /work/data/v8.pt
 
 The file holds every ConvBN with its BatchNorm folded in (export.py), so the split between the
 convolution and the BatchNorm is gone. Each BatchNorm is rebuilt so that eval mode gives the

@@ -14,7 +14,7 @@ rig=${1:?rig binary}; root=${2:?output root}; shift 2
 here=$(cd "$(dirname "$0")" && pwd)
 list=0
 if [[ "${1:-}" == --list ]]; then list=1; shift; fi
-# name first last size stereo|mono style matte|specular
+# name first last size stereo|mono style matte|specular|matte-sun|specular-sun
 sets=(
   "synth-train 1000 1106 256x512 mono classic matte"
   "stereo-train 1000 1064 256x512 stereo classic matte"
@@ -24,12 +24,17 @@ sets=(
   "dark-train2 20600 20899 256x512 stereo dark specular"
   "noir-train-v2 40100 40399 256x512 stereo noir specular"
   "classroom-train 50000 50149 256x512 stereo classroom specular"
+  "sun-noir 40400 40499 256x512 stereo noir specular-sun"
+  "sun-dark 20900 20979 256x512 stereo dark specular-sun"
+  "sun-classroom 50150 50189 256x512 stereo classroom specular-sun"
+  "sun-classic 1500 1539 256x512 stereo classic specular-sun"
   "heldout-classic-512 9000 9019 512x1024 stereo classic matte"
   "heldout-dark-512 29000 29019 512x1024 stereo dark matte"
   "heldout-spec-classic-512 9100 9119 512x1024 stereo classic specular"
   "heldout-spec-dark-512 29100 29119 512x1024 stereo dark specular"
   "noir-heldout-512-v2 49000 49019 512x1024 stereo noir specular"
   "classroom-heldout-512 59000 59011 512x1024 stereo classroom specular"
+  "heldout-sun-noir-512 49100 49109 512x1024 stereo noir specular-sun"
 )
 known=" $(for s in "${sets[@]}"; do echo -n "${s%% *} "; done)"
 for want in "$@"; do
