@@ -11,7 +11,7 @@ endfunction()
 
 # One line per benchmark program:
 rig_add_benchmark(envlight_bench SOURCES envlight_bench.cpp LIBS rig_envlight)
-rig_add_benchmark(rnnet_bench SOURCES rnnet_bench.cpp LIBS rig_rnnet opencv_dnn)
+rig_add_benchmark(rnnet_bench SOURCES rnnet_bench.cpp LIBS rig_rnnet rig_rnnet_shipped opencv_dnn)
 target_compile_definitions(rnnet_bench PRIVATE RIG_BINARY_DIR="${CMAKE_BINARY_DIR}" RIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 rig_add_benchmark(depth_bench SOURCES depth_bench.cpp ../../tests/depth/synthetic_pair.cpp LIBS rig_depth)
 rig_add_benchmark(drivers_bench SOURCES drivers_bench.cpp ../../tests/drivers/hevc_test_clip.cpp LIBS rig_drivers_fake rig_drivers_gear360 rig_drivers_hevc rig_drivers_v4l2 opencv_imgproc PkgConfig::LIBAV)

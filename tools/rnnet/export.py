@@ -4,7 +4,9 @@
   /usr/bin/python3 tools/rnnet/export.py --preset published --random 1 --out net.rnnet \
       --onnx net.onnx --onnx-size 512x1024
 
---config FILE takes a JSON config like rnnet_model.PUBLISHED_CONFIG; --checkpoint FILE a
+--config FILE takes a JSON config like rnnet_model.PUBLISHED_CONFIG, --config-from MODEL the
+config stored in one of our model files (e.g. models/rnnet-v8-float.rnm: the shipped
+architecture with random weights, for the benchmark); --checkpoint FILE a
 torch.save()d dict {"config": ..., "state_dict": ...}. The ONNX graph has the Identity nodes
 that PyTorch 1.13 emits for shared initializers removed (OpenCV 4.6's importer rejects them).
 """
@@ -64,7 +66,12 @@ def build(args):
         model = rnnet_model.RNNet(ckpt["config"])
         model.load_state_dict(ckpt["state_dict"])
     else:
-        config = json.load(open(args.config)) if args.config else PRESETS[args.preset]
+        if args.config_from:
+            config = model_file.read_model(args.config_from)[0]["config"]
+        elif args.config:
+            config = json.load(open(args.config))
+        else:
+            config = PRESETS[args.preset]
         model = rnnet_model.RNNet(config)
         randomize(model, args.random)
     model.eval()
@@ -130,6 +137,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--preset", choices=sorted(PRESETS), default="shipped")
     p.add_argument("--config")
+    p.add_argument("--config-from", help="use the config stored in this model file")
     p.add_argument("--checkpoint")
     p.add_argument("--random", type=int, default=1, help="seed for random weights")
     p.add_argument("--out", required=True, help="our model file (.rnnet)")

@@ -145,6 +145,14 @@ def viewing_directions(h, w, device=None):
     return d.float().to(device)
 
 
+def input_channels(x, channels):
+    """x[:, channels]; as a slice when they are consecutive, which ONNX exports as Slice (OpenCV
+    4.6 imports Gather only with a single index)."""
+    if list(channels) == list(range(channels[0], channels[0] + len(channels))):
+        return x[:, channels[0]:channels[0] + len(channels)]
+    return x[:, channels]
+
+
 class RNNet(nn.Module):
     def __init__(self, config=PUBLISHED_CONFIG):
         super().__init__()
@@ -174,13 +182,13 @@ class RNNet(nn.Module):
         up4 = lambda t: F.interpolate(t, scale_factor=4, mode="bilinear", align_corners=False)
         n = up4(nq) + n1
         if self.normal_base:
-            n = n + self.normal_base["gain"] * raw_input[:, self.normal_base["channels"]]
+            n = n + self.normal_base["gain"] * input_channels(raw_input, self.normal_base["channels"])
         members = []
         for full, quarter in zip(r1, rq):
             r = up4(quarter) + full
             if self.reflectance_base:
                 b = self.reflectance_base
-                r = r + b["gain"] * raw_input[:, b["channels"]] + b["offset"]
+                r = r + b["gain"] * input_channels(raw_input, b["channels"]) + b["offset"]
             members.append(r)
         return members, n
 
