@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "pipeline/core/error.h"
 
@@ -48,13 +49,93 @@ void quantizeWeights(Node& n, QuantParams inQ) {
   n.quantized = true;
 }
 
+constexpr int kDepthChannel = 3;  // makeNetworkInput: RGB, depth[, normals]
+
+// The node that normalises the raw input; throws unless there is exactly one.
+size_t inputNormNode(const Graph& g) {
+  size_t found = g.nodes.size();
+  for (size_t i = 0; i < g.nodes.size(); ++i) {
+    if (g.nodes[i].op != OpType::InputNorm) continue;
+    if (found != g.nodes.size()) throw Error("rnnet quantizer: more than one input normalisation");
+    found = i;
+  }
+  if (found == g.nodes.size()) throw Error("rnnet quantizer: no input normalisation");
+  return found;
+}
+
+// The depth channel's factor for QuantizeOptions::depthMax: the largest <= 1 that brings the
+// normalised depth of every calibration input and of depthMax into the other channels' range.
+std::vector<float> depthScales(const Graph& g, const std::vector<Tensor>& inputs, float depthMax) {
+  std::vector<float> scales(g.inputChannels, 1.0f);
+  if (depthMax <= 0 || g.inputChannels <= kDepthChannel) return scales;
+  const Node& norm = g.nodes[inputNormNode(g)];
+  auto normalised = [&](int c, float v) { return v * norm.scale[c] + norm.shift[c]; };
+  Range others, depth;
+  for (const Tensor& t : inputs) {
+    for (size_t i = 0; i < t.f.size(); ++i) {
+      const int c = static_cast<int>(i % t.channels);
+      const float v = normalised(c, t.f[i]);
+      Range& r = c == kDepthChannel ? depth : others;
+      r.lo = std::min(r.lo, v);
+      r.hi = std::max(r.hi, v);
+    }
+  }
+  depth.hi = std::max(depth.hi, normalised(kDepthChannel, depthMax));
+  float scale = 1.0f;
+  if (depth.hi > others.hi && others.hi > 0) scale = std::min(scale, others.hi / depth.hi);
+  if (depth.lo < others.lo && others.lo < 0) scale = std::min(scale, others.lo / depth.lo);
+  scales[kDepthChannel] = scale;
+  return scales;
+}
+
 }  // namespace
 
-Graph quantizeGraph(const Model& floatModel, const std::vector<Tensor>& calibrationInputs,
-                    int threads) {
-  const Graph& g = floatModel.graph();
-  if (g.isInt8()) throw Error("rnnet quantizer: the model is already int8");
+Graph rescaleInputChannels(const Graph& floatGraph, const std::vector<float>& scales) {
+  if (floatGraph.isInt8()) throw Error("rnnet quantizer: cannot rescale an int8 graph's input");
+  if (static_cast<int>(scales.size()) != floatGraph.inputChannels)
+    throw Error("rnnet quantizer: one input scale per input channel expected");
+  Graph g = floatGraph;
+  Node& norm = g.nodes[inputNormNode(g)];
+  for (int c = 0; c < g.inputChannels; ++c) {
+    if (!(scales[c] > 0)) throw Error("rnnet quantizer: input scales must be positive");
+    norm.scale[c] *= scales[c];
+    norm.shift[c] *= scales[c];
+  }
+  // The values that carry the normalised input unchanged in scale: its output and average pools
+  // of it (linear, so they commute with the scaling).
+  std::vector<bool> scaled(g.numValues, false);
+  scaled[norm.output] = true;
+  for (Node& n : g.nodes) {
+    const bool fromScaled =
+        std::any_of(n.inputs.begin(), n.inputs.end(), [&](int v) { return scaled[v]; });
+    if (!fromScaled) continue;
+    if (n.op == OpType::AvgPool) {
+      scaled[n.output] = true;
+    } else if (n.op == OpType::Conv && n.inputs.size() == 1 && n.cin == g.inputChannels) {
+      const size_t taps = static_cast<size_t>(n.cout) * n.k * n.k;
+      for (size_t t = 0; t < taps; ++t)
+        for (int c = 0; c < n.cin; ++c) n.weight[t * n.cin + c] /= scales[c];
+    } else {
+      throw Error(std::string("rnnet quantizer: the normalised input feeds a ") + opName(n.op) +
+                  " node; only convolutions and average pools can absorb an input rescaling");
+    }
+  }
+  return g;
+}
+
+Graph quantizeGraph(const Model& originalModel, const std::vector<Tensor>& calibrationInputs,
+                    const QuantizeOptions& quantizeOptions) {
+  if (originalModel.graph().isInt8()) throw Error("rnnet quantizer: the model is already int8");
   if (calibrationInputs.empty()) throw Error("rnnet quantizer: no calibration inputs");
+  const int threads = quantizeOptions.threads;
+  const std::vector<float> scales =
+      depthScales(originalModel.graph(), calibrationInputs, quantizeOptions.depthMax);
+  const bool rescale = std::any_of(scales.begin(), scales.end(), [](float s) { return s != 1.0f; });
+  std::optional<Model> rescaled;
+  if (rescale)
+    rescaled.emplace(Model::fromGraph(rescaleInputChannels(originalModel.graph(), scales)));
+  const Model& floatModel = rescale ? *rescaled : originalModel;
+  const Graph& g = floatModel.graph();
 
   std::vector<Range> ranges(g.numValues);
   RunOptions options;
@@ -132,9 +213,9 @@ Graph quantizeGraph(const Model& floatModel, const std::vector<Tensor>& calibrat
 
 void quantizeModelFile(const std::string& floatModelPath,
                        const std::vector<Tensor>& calibrationInputs, const std::string& outPath,
-                       int threads) {
+                       const QuantizeOptions& options) {
   const Model model = Model::load(floatModelPath);
-  Model::fromGraph(quantizeGraph(model, calibrationInputs, threads)).save(outPath);
+  Model::fromGraph(quantizeGraph(model, calibrationInputs, options)).save(outPath);
 }
 
 }  // namespace rig::rnnet

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/quantize.h"
@@ -163,6 +165,78 @@ TEST(QuantizeEnsemble, DecodersAreInt8AndTheirMeanStaysFloatAndClose) {
   EXPECT_LT(d.normalDegrees, 3.5);
   EXPECT_LT(d.reflectanceRelMse, 1e-4);
   EXPECT_GT(d.reflectanceRelMse, 0.0);
+}
+
+// The golden input with the right half of the panorama 30 m away: what our stereo depth gives
+// behind glossy black surfaces (pipeline/rnnet/quantize.h), far beyond the calibration rooms.
+Tensor withFarDepth(const Tensor& t) {
+  Tensor far = t;
+  for (int y = 0; y < far.height; ++y)
+    for (int x = far.width / 2; x < far.width; ++x)
+      far.f[(static_cast<size_t>(y) * far.width + x) * 4 + 3] = 30.0f;
+  return far;
+}
+
+double maxAbsDifference(const std::vector<float>& a, const std::vector<float>& b) {
+  double largest = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    largest = std::max(largest, static_cast<double>(std::fabs(a[i] - b[i])));
+  return largest;
+}
+
+TEST_F(QuantizeTest, RescaledInputChannelsComputeTheSameFloatNetwork) {
+  const Graph rescaled = rescaleInputChannels(floatModel_->graph(), {1.0f, 0.5f, 1.0f, 0.2f});
+  const Model model = Model::fromGraph(rescaled);
+  const Tensor input = withFarDepth(test::goldenInput(128, 256));
+  const auto got = model.runTensor(input, {});
+  const auto expected = floatModel_->runTensor(input, {});
+  EXPECT_LT(maxAbsDifference(got.first.f, expected.first.f), 1e-4);
+  EXPECT_LT(maxAbsDifference(got.second.f, expected.second.f), 1e-4);
+  // And the rescaling did reach the graph: the input normalisation's depth factor moved.
+  const auto isNorm = [](const Node& n) { return n.op == OpType::InputNorm; };
+  const Node& before =
+      *std::find_if(floatModel_->graph().nodes.begin(), floatModel_->graph().nodes.end(), isNorm);
+  const Node& after = *std::find_if(rescaled.nodes.begin(), rescaled.nodes.end(), isNorm);
+  EXPECT_FLOAT_EQ(after.scale[3], 0.2f * before.scale[3]);
+  EXPECT_FLOAT_EQ(after.shift[3], 0.2f * before.shift[3]);
+}
+
+TEST_F(QuantizeTest, DepthMaxKeepsFarDepthInTheInt8Input) {
+  // Calibrated on near rooms only (depth <= 3.5 m), int8 clips the 30 m half; with
+  // depthMax = 40 it represents it, and lands nearer the float result there. Measured: 30.9 deg
+  // and 0.044 clipped, 10.4 deg and 0.019 kept (the layers after the first still saw only near
+  // rooms in calibration, so some error stays).
+  const Tensor calibration = test::goldenInput(128, 256);
+  const Tensor far = withFarDepth(calibration);
+  QuantizeOptions wide;
+  wide.threads = 2;
+  wide.depthMax = 40.0f;
+  const Model clipped = Model::fromGraph(quantizeGraph(*floatModel_, {calibration}, 2));
+  const Model kept = Model::fromGraph(quantizeGraph(*floatModel_, {calibration}, wide));
+  const auto expected = floatModel_->runTensor(far, {});
+  const Difference clippedError = compare(clipped.runTensor(far, {}), expected);
+  const Difference keptError = compare(kept.runTensor(far, {}), expected);
+  std::printf("30 m depth, int8 vs float: clipped %.3f deg / %.5f, depthMax 40: %.3f deg / %.5f\n",
+              clippedError.normalDegrees, clippedError.reflectanceRelMse, keptError.normalDegrees,
+              keptError.reflectanceRelMse);
+  EXPECT_LT(keptError.normalDegrees, 0.5 * clippedError.normalDegrees);
+  EXPECT_LT(keptError.reflectanceRelMse, 0.5 * clippedError.reflectanceRelMse);
+}
+
+TEST_F(QuantizeTest, DepthMaxWithinTheCalibratedRangeChangesNothing) {
+  const Tensor input = test::goldenInput(128, 256);
+  QuantizeOptions nearOnly;
+  nearOnly.depthMax = 1.0f;  // nearer than the calibration's own depths
+  const Graph a = quantizeGraph(*floatModel_, {input, variant(input)}, nearOnly);
+  const Graph b = quantizeGraph(*floatModel_, {input, variant(input)}, 1);
+  EXPECT_EQ(Model::fromGraph(a).runTensor(input, {}).first.f,
+            Model::fromGraph(b).runTensor(input, {}).first.f);
+}
+
+TEST(QuantizeRescale, RejectsWrongScales) {
+  const Model floatModel = Model::load(test::dataDir() + "/tiny.rnnet");
+  EXPECT_THROW(rescaleInputChannels(floatModel.graph(), {1.0f, 1.0f}), Error);
+  EXPECT_THROW(rescaleInputChannels(floatModel.graph(), {1.0f, 1.0f, 1.0f, 0.0f}), Error);
 }
 
 TEST_F(QuantizeTest, Int8StaysCloseToFloatOnARealScene) {

@@ -23,6 +23,10 @@ int runRnnetQuantize(int argc, char** argv) {
   options.required("model", "FILE", "float model file (.rnm)")
       .required("calib", "DIR", "folder of room folders")
       .value("count", "N", "number of rooms to calibrate on", "16")
+      .value("depth-max", "M",
+             "farthest depth in metres the int8 input represents (0: the calibration rooms' own; "
+             "pipeline/rnnet/quantize.h)",
+             "0")
       .value("threads", "N", "worker threads", "2")
       .required("out", "FILE", "int8 model file to write");
   if (!options.parse(argc, argv)) return 0;
@@ -30,6 +34,9 @@ int runRnnetQuantize(int argc, char** argv) {
   const long threads = options.integer("threads");
   if (count < 1) throw rig::cli::UsageError("--count must be at least 1");
   if (threads < 1 || threads > 256) throw rig::cli::UsageError("--threads must be 1..256");
+  const double depthMax = options.number("depth-max");
+  if (!(depthMax >= 0 && depthMax <= 1000))
+    throw rig::cli::UsageError("--depth-max must be 0..1000 metres");
   const rig::rnnet::Model model = rig::rnnet::Model::load(options.text("model"));
 
   const std::filesystem::path root(options.text("calib"));
@@ -51,7 +58,10 @@ int runRnnetQuantize(int argc, char** argv) {
     calibration.push_back(
         rig::rnnet::makeNetworkInput(in.srgb, in.depth, model.graph().inputChannels));
   }
-  const auto graph = rig::rnnet::quantizeGraph(model, calibration, static_cast<int>(threads));
+  rig::rnnet::QuantizeOptions quantizeOptions;
+  quantizeOptions.threads = static_cast<int>(threads);
+  quantizeOptions.depthMax = static_cast<float>(depthMax);
+  const auto graph = rig::rnnet::quantizeGraph(model, calibration, quantizeOptions);
   rig::rnnet::Model::fromGraph(graph).save(options.text("out"));
   std::cout << "rig rnnet-quantize: wrote " << options.text("out") << " (calibrated on "
             << calibration.size() << " rooms from " << root.string() << ")\n";
