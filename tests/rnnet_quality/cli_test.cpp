@@ -209,3 +209,51 @@ TEST_F(RnnetCli, NetHeightTheModelCannotRunIsOneErrorLine) {
 }
 
 }  // namespace
+
+// `rig rnnet-quantize` on one room folder: an int8 model `rig rnnet` runs, with and without
+// --depth-max, and one-line refusals for a bad --depth-max and an empty calibration folder.
+class RnnetQuantizeCli : public RnnetCli {
+ protected:
+  void SetUp() override {
+    RnnetCli::SetUp();
+    if (IsSkipped()) return;
+    if (!fs::exists(kFloatModel)) GTEST_SKIP() << "no shipped model at " << kFloatModel;
+    fs::create_directories(root_ / "calib" / "room0");
+    fs::copy_file(root_ / "top.png", root_ / "calib" / "room0" / "top.png");
+    fs::copy_file(root_ / "depth.exr", root_ / "calib" / "room0" / "depth.exr");
+  }
+  const fs::path kFloatModel = fs::path(RIG_MODELS_DIR) / RIG_SHIPPED_FLOAT_MODEL;
+};
+
+TEST_F(RnnetQuantizeCli, WritesAnInt8ModelThatRunsAndDepthMaxChangesIt) {
+  for (const std::string depthMax : {"0", "40"}) {
+    const std::string model = in("int8_" + depthMax + ".rnm");
+    const RigRun quantize = runRig("rnnet-quantize --model " + kFloatModel.string() + " --calib " +
+                                   in("calib") + " --depth-max " + depthMax + " --out " + model);
+    ASSERT_EQ(quantize.exitCode, 0) << quantize.output;
+    const RigRun run = runRig("rnnet --top " + in("top.png") + " --depth " + in("depth.exr") +
+                              " --model " + model + " --out " + in("out_" + depthMax));
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    EXPECT_TRUE(fs::exists(in("out_" + depthMax + "/reflectance.exr")));
+  }
+  // The 2 m calibration room sets the shared range, so 40 m rescales the depth channel.
+  std::ifstream a(in("int8_0.rnm"), std::ios::binary), b(in("int8_40.rnm"), std::ios::binary);
+  const std::string bytesA((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string bytesB((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_NE(bytesA, bytesB);
+}
+
+TEST_F(RnnetQuantizeCli, BadDepthMaxIsOneErrorLine) {
+  const RigRun run = runRig("rnnet-quantize --model " + kFloatModel.string() + " --calib " +
+                            in("calib") + " --depth-max -3 --out " + in("q.rnm"));
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--depth-max"));
+  EXPECT_FALSE(fs::exists(in("q.rnm")));
+}
+
+TEST_F(RnnetQuantizeCli, CalibrationFolderWithoutRoomsIsOneErrorLine) {
+  fs::create_directories(root_ / "empty");
+  const RigRun run = runRig("rnnet-quantize --model " + kFloatModel.string() + " --calib " +
+                            in("empty") + " --out " + in("q.rnm"));
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "no room folders"));
+  EXPECT_FALSE(fs::exists(in("q.rnm")));
+}
