@@ -1,7 +1,7 @@
 # The RN-Net model files that ship (models/), named once here: the install rule, rig, rigd, the
 # packaged rigd.conf, the tests and the benchmarks all take the names from these variables, so
 # shipping a new model is a change of this file and of the files in models/.
-set(RIG_SHIPPED_MODEL_VERSION v8)
+set(RIG_SHIPPED_MODEL_VERSION v9)
 set(RIG_SHIPPED_INT8_MODEL "rnnet-${RIG_SHIPPED_MODEL_VERSION}-int8.rnm")
 set(RIG_SHIPPED_FLOAT_MODEL "rnnet-${RIG_SHIPPED_MODEL_VERSION}-float.rnm")
 set(RIG_MODELS_SOURCE_DIR "${CMAKE_CURRENT_LIST_DIR}/../models")

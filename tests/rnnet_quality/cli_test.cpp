@@ -250,6 +250,24 @@ TEST_F(RnnetQuantizeCli, BadDepthMaxIsOneErrorLine) {
   EXPECT_FALSE(fs::exists(in("q.rnm")));
 }
 
+TEST_F(RnnetQuantizeCli, DepthFileNamesTheCalibrationDepth) {
+  // Only room1 has depth_stereo.exr: with --depth-file it is the one calibration room, and a
+  // folder where no room has the file is refused by that name.
+  fs::create_directories(root_ / "calib" / "room1");
+  fs::copy_file(root_ / "top.png", root_ / "calib" / "room1" / "top.png");
+  rig::writeExr((root_ / "calib" / "room1" / "depth_stereo.exr").string(),
+                cv::Mat(128, 256, CV_32F, cv::Scalar(30.0f)));
+  const RigRun stereo = runRig("rnnet-quantize --model " + kFloatModel.string() + " --calib " +
+                               in("calib") + " --depth-file depth_stereo.exr --out " + in("s.rnm"));
+  ASSERT_EQ(stereo.exitCode, 0) << stereo.output;
+  EXPECT_NE(stereo.output.find("calibrated on 1 rooms"), std::string::npos) << stereo.output;
+  fs::remove(root_ / "calib" / "room1" / "depth_stereo.exr");
+  const RigRun none = runRig("rnnet-quantize --model " + kFloatModel.string() + " --calib " +
+                             in("calib") + " --depth-file depth_stereo.exr --out " + in("n.rnm"));
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(none, 1, "depth_stereo.exr"));
+  EXPECT_FALSE(fs::exists(in("n.rnm")));
+}
+
 TEST_F(RnnetQuantizeCli, CalibrationFolderWithoutRoomsIsOneErrorLine) {
   fs::create_directories(root_ / "empty");
   const RigRun run = runRig("rnnet-quantize --model " + kFloatModel.string() + " --calib " +

@@ -19,10 +19,13 @@ int runRnnetQuantize(int argc, char** argv) {
       "rnnet-quantize",
       "Post-training int8 quantization of a float RN-Net model: activation ranges are calibrated "
       "on the first --count room folders (sorted by name) under --calib, each holding top.png and "
-      "depth.exr (the layout of `rig synth` and tools/rnnet/render_dataset.sh).");
+      "the depth file (the layout of `rig synth` and tools/rnnet/render_dataset.sh; "
+      "depth_stereo.exr, the stereo depth of a rendered pair, is what `rig process` feeds the "
+      "net).");
   options.required("model", "FILE", "float model file (.rnm)")
       .required("calib", "DIR", "folder of room folders")
       .value("count", "N", "number of rooms to calibrate on", "16")
+      .value("depth-file", "NAME", "each room's depth file", "depth.exr")
       .value("depth-max", "M",
              "farthest depth in metres the int8 input represents (0: the calibration rooms' own; "
              "pipeline/rnnet/quantize.h)",
@@ -42,19 +45,22 @@ int runRnnetQuantize(int argc, char** argv) {
   const std::filesystem::path root(options.text("calib"));
   if (!std::filesystem::is_directory(root)) throw rig::Error(root.string() + ": not a folder");
   std::vector<std::filesystem::path> rooms;
+  const std::string depthFile = options.text("depth-file");
+  if (depthFile.empty() || depthFile.find('/') != std::string::npos)
+    throw rig::cli::UsageError("--depth-file must be a file name inside each room folder");
   for (const auto& entry : std::filesystem::directory_iterator(root))
     if (std::filesystem::is_regular_file(entry.path() / "top.png") &&
-        std::filesystem::is_regular_file(entry.path() / "depth.exr"))
+        std::filesystem::is_regular_file(entry.path() / depthFile))
       rooms.push_back(entry.path());
   std::sort(rooms.begin(), rooms.end());
   if (rooms.empty())
-    throw rig::Error(root.string() + ": no room folders with top.png and depth.exr");
+    throw rig::Error(root.string() + ": no room folders with top.png and " + depthFile);
   if (rooms.size() > static_cast<size_t>(count)) rooms.resize(count);
 
   std::vector<rig::rnnet::Tensor> calibration;
   for (const auto& room : rooms) {
     const auto in =
-        rig::cli::loadRnnetInputs((room / "top.png").string(), (room / "depth.exr").string());
+        rig::cli::loadRnnetInputs((room / "top.png").string(), (room / depthFile).string());
     calibration.push_back(
         rig::rnnet::makeNetworkInput(in.srgb, in.depth, model.graph().inputChannels));
   }

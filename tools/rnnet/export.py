@@ -5,7 +5,7 @@
       --onnx net.onnx --onnx-size 512x1024
 
 --config FILE takes a JSON config like rnnet_model.PUBLISHED_CONFIG, --config-from MODEL the
-config stored in one of our model files (e.g. models/rnnet-v8-float.rnm: the shipped
+config stored in one of our model files (e.g. models/rnnet-v9-float.rnm: the shipped
 architecture with random weights, for the benchmark); --checkpoint FILE a
 torch.save()d dict {"config": ..., "state_dict": ...}. The ONNX graph has the Identity nodes
 that PyTorch 1.13 emits for shared initializers removed (OpenCV 4.6's importer rejects them).

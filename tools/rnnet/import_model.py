@@ -3,7 +3,7 @@
 and export.py --checkpoint read), so a shipped model can be fine-tuned after its checkpoint is
 gone (a new machine starts without /work/data).
 
-  /usr/bin/python3 tools/rnnet/import_model.py --model models/rnnet-v8-float.rnm \
+  /usr/bin/python3 tools/rnnet/import_model.py --model models/rnnet-v9-float.rnm \
       --calib /work/data/synth-heldout --count 8 --out /work/data/v8.pt
 
 The file holds every ConvBN with its BatchNorm folded in (export.py), so the split between the

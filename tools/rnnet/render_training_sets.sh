@@ -57,3 +57,15 @@ if [[ -d "$root/synth-train" && -d "$root/dark-train" ]]; then
   for seed in $(seq 1000 1007); do ln -sfn "../synth-train/seed0$seed" "$root/calib-mixed/seed0$seed"; done
   for seed in $(seq 20000 20007); do ln -sfn "../dark-train/seed$seed" "$root/calib-mixed/seed$seed"; done
 fi
+# The shipped model's calibration (docs/rnnet-training.md step 3t): 16 stereo training rooms of
+# every style, for `rig rnnet-quantize --depth-file depth_stereo.exr`.
+calib_stereo="stereo-train/seed01204 stereo-train/seed01205 stereo-train/seed01206
+  stereo-train/seed01207 stereo-train/seed01208 dark-train/seed20000 dark-train/seed20001
+  dark-train/seed20002 dark-train2/seed20604 dark-train2/seed20605 noir-train-v2/seed40100
+  noir-train-v2/seed40101 noir-train-v2/seed40102 noir-train-v2/seed40103
+  classroom-train/seed50004 classroom-train/seed50005"
+if [[ -d "$root/stereo-train" && -d "$root/dark-train" && -d "$root/dark-train2" &&
+      -d "$root/noir-train-v2" && -d "$root/classroom-train" ]]; then
+  mkdir -p "$root/calib-stereo"
+  for room in $calib_stereo; do ln -sfn "../$room" "$root/calib-stereo/$(basename "$room")"; done
+fi
