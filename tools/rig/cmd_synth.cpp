@@ -97,6 +97,9 @@ int runSynth(int argc, char** argv) {
       .flag("specular",
             "add clear-coat reflections (a sheen on everything, glossy floors and furniture); "
             "top.exr then exceeds reflectance x shading")
+      .flag("dark-floor",
+            "a dark varnished wood floor (linear albedo 0.01-0.05), strongly glossy with "
+            "--specular")
       .flag("sun",
             "sunlight through the windows: sharp bright patches in the ground-truth shading "
             "(rooms without a window get none; scene.json says)")
@@ -134,6 +137,7 @@ int runSynth(int argc, char** argv) {
   }
   synth.specular = options.flagSet("specular");
   synth.sun = options.flagSet("sun");
+  synth.darkFloor = options.flagSet("dark-floor");
   const cv::Size size = options.equirectSize("size");
   if (size.height < 8) throw UsageError("--size: height must be at least 8");
   synth.width = size.width;

@@ -15,6 +15,7 @@ add_library(rig_synth
   scene.cpp
   specular_finish.cpp
   sunlight.cpp
+  dark_floor.cpp
   synth.cpp
 )
 target_link_libraries(rig_synth PUBLIC rig_core Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

@@ -17,6 +17,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/core/normal_codec.h"
+#include "tools/synth/dark_floor.h"
 #include "tools/synth/specular_finish.h"
 #include "tools/synth/sunlight.h"
 
@@ -156,6 +157,7 @@ SynthResult synthesize(const SynthOptions& options) {
     applyDarkInteriorStyle(*result.scene, options.seed, noir ? kNoirBlackShare : kDarkBlackShare);
   }
   if (options.specular) applySpecularFinish(*result.scene, options.seed);
+  if (options.darkFloor) applyDarkFloor(*result.scene, options.seed, options.specular);
   if (options.sun) addSunThroughWindow(*result.scene, options.seed);
   Scene& scene = *result.scene;
   if (options.board) {
@@ -238,6 +240,7 @@ json sceneJson(const SynthResult& result, const SynthOptions& options) {
   j["seed"] = options.seed;
   j["style"] = roomStyleName(options.style);
   j["specular"] = options.specular;
+  j["dark_floor"] = options.darkFloor;
   j["size"] = {{"width", options.width}, {"height", options.height}};
   j["baseline"] = options.baseline;
   j["exposure"] = result.exposure;
