@@ -14,7 +14,7 @@ rig=${1:?rig binary}; root=${2:?output root}; shift 2
 here=$(cd "$(dirname "$0")" && pwd)
 list=0
 if [[ "${1:-}" == --list ]]; then list=1; shift; fi
-# name first last size stereo|mono style matte|specular|matte-sun|specular-sun
+# name first last size stereo|mono style matte|specular|matte-sun|specular-sun|specular-dark-floor
 sets=(
   "synth-train 1000 1106 256x512 mono classic matte"
   "stereo-train 1000 1064 256x512 stereo classic matte"
@@ -28,6 +28,8 @@ sets=(
   "sun-dark 20900 20979 256x512 stereo dark specular-sun"
   "sun-classroom 50150 50189 256x512 stereo classroom specular-sun"
   "sun-classic 1500 1539 256x512 stereo classic specular-sun"
+  "darkfloor-noir 40700 40759 256x512 stereo noir specular-dark-floor"
+  "darkfloor-dark 21100 21159 256x512 stereo dark specular-dark-floor"
   "heldout-classic-512 9000 9019 512x1024 stereo classic matte"
   "heldout-dark-512 29000 29019 512x1024 stereo dark matte"
   "heldout-spec-classic-512 9100 9119 512x1024 stereo classic specular"
@@ -35,6 +37,7 @@ sets=(
   "noir-heldout-512-v2 49000 49019 512x1024 stereo noir specular"
   "classroom-heldout-512 59000 59011 512x1024 stereo classroom specular"
   "heldout-sun-noir-512 49100 49109 512x1024 stereo noir specular-sun"
+  "heldout-darkfloor-512 29200 29204 512x1024 stereo dark specular-dark-floor"
 )
 known=" $(for s in "${sets[@]}"; do echo -n "${s%% *} "; done)"
 for want in "$@"; do
