@@ -193,11 +193,11 @@ void runOurs(benchmark::State& state, const Arch* arch, bool int8,
   options.threads = benchThreads();
   options.kernel = kernel;
   const Model& model = int8 ? *arch->int8Model : *arch->floatModel;
-  const Tensor* input = &arch->input;
-  model.runTensor(*input, options);  // warm-up: packs weights once
+  const Tensor& input = arch->input;
+  model.runTensor(input, options);  // warm-up: packs weights once
   const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
-    auto outputs = model.runTensor(*input, options);
+    auto outputs = model.runTensor(input, options);
     benchmark::DoNotOptimize(outputs.first.f.data());
     model.recycle(std::move(outputs));  // as OpenCV keeps its output blobs between runs
   }

@@ -40,14 +40,14 @@ int runRnnetQuantize(int argc, char** argv) {
   const double depthMax = options.number("depth-max");
   if (!(depthMax >= 0 && depthMax <= 1000))
     throw rig::cli::UsageError("--depth-max must be 0..1000 metres");
+  const std::string depthFile = options.text("depth-file");
+  if (depthFile.empty() || depthFile.find('/') != std::string::npos)
+    throw rig::cli::UsageError("--depth-file must be a file name inside each room folder");
   const rig::rnnet::Model model = rig::rnnet::Model::load(options.text("model"));
 
   const std::filesystem::path root(options.text("calib"));
   if (!std::filesystem::is_directory(root)) throw rig::Error(root.string() + ": not a folder");
   std::vector<std::filesystem::path> rooms;
-  const std::string depthFile = options.text("depth-file");
-  if (depthFile.empty() || depthFile.find('/') != std::string::npos)
-    throw rig::cli::UsageError("--depth-file must be a file name inside each room folder");
   for (const auto& entry : std::filesystem::directory_iterator(root))
     if (std::filesystem::is_regular_file(entry.path() / "top.png") &&
         std::filesystem::is_regular_file(entry.path() / depthFile))

@@ -11,10 +11,8 @@ namespace rig::synth {
 void applyDarkFloor(Scene& scene, uint32_t seed, bool specular) {
   if (scene.materials.size() < 2) throw Error("dark floor: the room has no floor material");
   std::mt19937 rng(seed ^ 0xf100d42bU);
-  // Walnut-like brown of luminance 0.071 scaled into 0.01-0.05.
-  const Eigen::Vector3d brown = Eigen::Vector3d(0.11, 0.065, 0.035) * uniform(rng, 0.14, 0.7);
-  Material floor = makeMaterial("dark varnished planks", Pattern::Planks, brown,
-                                brown * uniform(rng, 0.4, 0.7), uniform(rng, 0.08, 0.2), rng);
+  // Luminance 0.071 x 0.14-0.7: 0.01-0.05.
+  Material floor = darkPlanksMaterial("dark varnished planks", 0.14, 0.7, rng);
   if (specular) {
     floor.specular = uniform(rng, 0.04, 0.05);
     floor.gloss = uniform(rng, 0.5, 0.9);

@@ -414,6 +414,14 @@ Material randomWoodMaterial(std::mt19937& rng) {
                       rng);
 }
 
+Material darkPlanksMaterial(const std::string& name, double low, double high, std::mt19937& rng) {
+  const Eigen::Vector3d brown = Eigen::Vector3d(0.11, 0.065, 0.035) * uniform(rng, low, high);
+  // Drawn in the order x86-64 builds evaluated them as arguments (last first).
+  const double scale = uniform(rng, 0.08, 0.2);
+  const double accent = uniform(rng, 0.4, 0.7);
+  return makeMaterial(name, Pattern::Planks, brown, brown * accent, scale, rng);
+}
+
 Material randomFabricMaterial(std::mt19937& rng) {
   const Eigen::Vector3d base = linear(pick(rng, kFabrics));
   if (uniform(rng) < 0.2) {

@@ -58,6 +58,9 @@ Material randomWallMaterial(std::mt19937& rng);
 Material randomFloorMaterial(std::mt19937& rng);
 Material randomCeilingMaterial(std::mt19937& rng);
 Material randomWoodMaterial(std::mt19937& rng);
+// Dark brown planks: walnut-like brown (luminance 0.071) x U(low, high), a grain accent of
+// 0.4-0.7 of it, planks of 0.08-0.2 m (the dark style's and --dark-floor's floors).
+Material darkPlanksMaterial(const std::string& name, double low, double high, std::mt19937& rng);
 Material randomFabricMaterial(std::mt19937& rng);
 Material randomPaintedMaterial(std::mt19937& rng);
 Material randomDecorMaterial(std::mt19937& rng);  // any pattern, bright colours

@@ -45,11 +45,7 @@ Material darkWall(const Material& original, std::mt19937& rng) {
 
 Material darkFloor(const Material& original, std::mt19937& rng) {
   const double choice = uniform(rng);
-  if (choice < 0.65) {
-    const Vector3d brown = Vector3d(0.11, 0.065, 0.035) * uniform(rng, 0.4, 2.2);
-    return makeMaterial("dark planks", Pattern::Planks, brown, brown * uniform(rng, 0.4, 0.7),
-                        uniform(rng, 0.08, 0.2), rng);
-  }
+  if (choice < 0.65) return darkPlanksMaterial("dark planks", 0.4, 2.2, rng);
   if (choice < 0.85) {
     const Vector3d base = grey(uniform(rng, 0.03, 0.2), rng, 0.05);
     return makeMaterial("dark tiles", Pattern::Tiles, base, base * uniform(rng, 0.5, 1.5),
