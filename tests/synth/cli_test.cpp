@@ -67,6 +67,7 @@ TEST_F(SynthCli, BadSizeSeedBaselineAndProbeAreRefused) {
   expectRefused("--probe 100,0,0", "outside the room");
   expectRefused("--checkerboard 1x5", "--checkerboard");
   expectRefused("--frobnicate 3", "--frobnicate");
+  expectRefused("--sun-tall-window", "--sun-tall-window needs --sun");
 }
 
 TEST_F(SynthCli, UnwritableOutputIsRefusedBeforeRendering) {
@@ -104,6 +105,23 @@ TEST_F(SynthCli, TheSpecularFinishIsSaidInSceneJson) {
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     EXPECT_NE(text.find(specular ? "\"specular\": true" : "\"specular\": false"),
               std::string::npos);
+    fs::remove_all(out_);
+  }
+}
+
+// Seed 1's classic room has a window, so it gets a sun; scene.json says whether it came
+// through a tall window.
+TEST_F(SynthCli, TheTallSunWindowIsSaidInSceneJson) {
+  for (const bool tall : {false, true}) {
+    const CommandResult run =
+        runRig("synth --out " + out_.string() + " --seed 1 --size 16x32 --supersample 1 --sun" +
+               (tall ? " --sun-tall-window" : ""));
+    ASSERT_EQ(run.exitCode, 0) << run.stderrText;
+    std::ifstream in(out_ / "scene.json");
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    EXPECT_NE(text.find(tall ? "\"tall_window\": true" : "\"tall_window\": false"),
+              std::string::npos)
+        << text.substr(0, 400);
     fs::remove_all(out_);
   }
 }

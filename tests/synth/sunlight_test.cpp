@@ -1,6 +1,7 @@
 // rig synth --sun: sunlight enters only through window glass and only adds light.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -58,6 +59,76 @@ TEST(Sunlight, AimedThroughAWindowLowInTheSkyAndNoneWithoutAWindow) {
   }
   EXPECT_GT(withWindow, 0);
   EXPECT_GT(without, 0);
+}
+
+// --sun-tall-window: the same window, the same wall position and width, its glass now from just
+// above the floor to just below the ceiling; the sun is lower (3-25 degrees) from the same azimuth.
+TEST(Sunlight, TallWindowSpansTheRoomsHeightUnderALowerSunFromTheSameSide) {
+  int checked = 0;
+  for (uint32_t seed = 1; seed <= 24; ++seed) {
+    auto ordinary = generateRoom(seed, 0.2);
+    auto tall = generateRoom(seed, 0.2);
+    if (!addSunThroughWindow(*ordinary, seed)) continue;
+    ASSERT_TRUE(addSunThroughWindow(*tall, seed, true));
+    ++checked;
+    ASSERT_EQ(tall->sun->window, ordinary->sun->window);
+    const Primitive& before =
+        ordinary->primitives[ordinary->lights[ordinary->sun->window].primitive];
+    const Primitive& after = tall->primitives[tall->lights[tall->sun->window].primitive];
+    EXPECT_NEAR(after.centre.y() - after.half.y(), tall->room.ceilingY + 0.12, 1e-9);
+    EXPECT_NEAR(after.centre.y() + after.half.y(), tall->room.floorY - 0.03, 1e-9);
+    EXPECT_GT(after.half.y(), before.half.y() + 0.3) << "seed " << seed;
+    EXPECT_EQ(after.half.x(), before.half.x());
+    EXPECT_EQ(after.centre.x(), before.centre.x());
+    EXPECT_EQ(after.centre.z(), before.centre.z());
+    EXPECT_EQ(tall->primitives.size(), ordinary->primitives.size());
+    const double elevation = std::asin(tall->sun->direction.y()) * 180.0 / kPi;
+    EXPECT_GE(elevation, 3.0 - 1e-9);
+    EXPECT_LE(elevation, 25.0 + 1e-9);
+    const Eigen::Vector2d sideways(tall->sun->direction.x(), tall->sun->direction.z());
+    const Eigen::Vector2d sidewaysBefore(ordinary->sun->direction.x(),
+                                         ordinary->sun->direction.z());
+    EXPECT_NEAR(sideways.normalized().dot(sidewaysBefore.normalized()), 1.0, 1e-9);
+    // The BVH was rebuilt: a ray through the stretched glass's new lower part hits it.
+    const Eigen::Vector3d low =
+        after.centre + after.rotation * Eigen::Vector3d(0, 0.9 * after.half.y(), 0);
+    const Eigen::Vector3d lowInside = low + 0.5 * after.rotation.col(2);
+    const auto hit = tall->bvh.closestHit({lowInside, -after.rotation.col(2)}, 1e-6, 1e30);
+    ASSERT_TRUE(hit);
+    EXPECT_TRUE(tall->primitives[hit->primitive].emits()) << "seed " << seed;
+  }
+  EXPECT_GT(checked, 5);
+}
+
+// Why the option exists: through the tall window much more of the sunlight lands on walls (and
+// the sides of furniture) instead of the floor. Rays from a grid on each sun window's glass.
+double sunOnUprightSurfaces(uint32_t firstSeed, uint32_t lastSeed, bool tallWindow) {
+  int upright = 0, all = 0;
+  for (uint32_t seed = firstSeed; seed <= lastSeed; ++seed) {
+    auto scene = generateRoom(seed, 0.2);
+    if (!addSunThroughWindow(*scene, seed, tallWindow)) continue;
+    const Sun& sun = *scene->sun;
+    const Primitive& glass = scene->primitives[scene->lights[sun.window].primitive];
+    for (double s = -0.9; s <= 0.9; s += 0.2) {
+      for (double t = -0.9; t <= 0.9; t += 0.2) {
+        const Eigen::Vector3d from =
+            glass.centre +
+            glass.rotation * Eigen::Vector3d(s * glass.half.x(), t * glass.half.y(), 0);
+        const auto hit = scene->bvh.closestHit({from, sun.direction}, 1e-3, 1e30);
+        if (!hit || scene->primitives[hit->primitive].emits()) continue;
+        ++all;
+        if (std::fabs(hit->normal.y()) < 0.3) ++upright;
+      }
+    }
+  }
+  return all > 0 ? static_cast<double>(upright) / all : 0.0;
+}
+
+TEST(Sunlight, TallWindowPutsMoreOfTheSunOnTheWalls) {
+  const double ordinary = sunOnUprightSurfaces(1, 24, false);
+  const double tall = sunOnUprightSurfaces(1, 24, true);
+  std::printf("sunlit share on upright surfaces: ordinary %.3f, tall %.3f\n", ordinary, tall);
+  EXPECT_GT(tall, ordinary + 0.1);
 }
 
 // Every surface the sun's rays reach from the glass gains cos x the sun's shading in its

@@ -103,6 +103,9 @@ int runSynth(int argc, char** argv) {
       .flag("sun",
             "sunlight through the windows: sharp bright patches in the ground-truth shading "
             "(rooms without a window get none; scene.json says)")
+      .flag("sun-tall-window",
+            "with --sun: the sun's window reaches from the floor nearly to the ceiling (a glazed "
+            "door), so its patch is large and climbs the opposite wall")
       .value("size", "HxW", "equirect size of every image, W = 2H", "512x1024")
       .value("baseline", "M", "bottom camera at (0, M, 0) metres below the top one", "0.2")
       .value("exposure", "E",
@@ -137,6 +140,8 @@ int runSynth(int argc, char** argv) {
   }
   synth.specular = options.flagSet("specular");
   synth.sun = options.flagSet("sun");
+  synth.sunTallWindow = options.flagSet("sun-tall-window");
+  if (synth.sunTallWindow && !synth.sun) throw UsageError("--sun-tall-window needs --sun");
   synth.darkFloor = options.flagSet("dark-floor");
   const cv::Size size = options.equirectSize("size");
   if (size.height < 8) throw UsageError("--size: height must be at least 8");

@@ -1,10 +1,11 @@
 #!/bin/bash
 # Renders RN-Net training/validation rooms with `rig synth` (one folder per seed, skips finished ones).
-# usage: render_dataset.sh RIG OUTDIR FIRST_SEED LAST_SEED [SIZE] [SUPERSAMPLE] [stereo|mono] [STYLE] [matte|specular|matte-sun|specular-sun|specular-dark-floor]
+# usage: render_dataset.sh RIG OUTDIR FIRST_SEED LAST_SEED [SIZE] [SUPERSAMPLE] [stereo|mono] [STYLE] [matte|specular|matte-sun|specular-sun|specular-sun-tall|specular-dark-floor]
 # STYLE is rig synth --style: classic (default), dark (dark modern interiors), classroom or noir (dark with
 # floor-to-ceiling wardrobes, mostly black furniture); "specular"
 # renders with rig synth --specular (clear-coat reflections; default matte); "matte-sun" and
 # "specular-sun" add rig synth --sun (sun patches through the windows, in the true shading);
+# "specular-sun-tall" adds --sun-tall-window too (the sun's window a glazed door, the patch up a wall);
 # "specular-dark-floor" is --specular --dark-floor (dark varnished wood floors).
 # With "stereo", bottom.png is kept and our own stereo depth of the pair (`rig depth`, what
 # `rig process` feeds RN-Net) is written as depth_stereo.exr: training can take it as input
@@ -21,8 +22,9 @@ case "$finish" in
   specular) finish_flag=(--specular) ;;
   matte-sun) finish_flag=(--sun) ;;
   specular-sun) finish_flag=(--specular --sun) ;;
+  specular-sun-tall) finish_flag=(--specular --sun --sun-tall-window) ;;
   specular-dark-floor) finish_flag=(--specular --dark-floor) ;;
-  *) echo "render_dataset.sh: finish '$finish' is not matte, specular, matte-sun, specular-sun or specular-dark-floor" >&2; exit 2 ;;
+  *) echo "render_dataset.sh: finish '$finish' is not matte, specular, matte-sun, specular-sun, specular-sun-tall or specular-dark-floor" >&2; exit 2 ;;
 esac
 mkdir -p "$out"
 for ((seed = first; seed <= last; seed++)); do

@@ -14,7 +14,7 @@ rig=${1:?rig binary}; root=${2:?output root}; shift 2
 here=$(cd "$(dirname "$0")" && pwd)
 list=0
 if [[ "${1:-}" == --list ]]; then list=1; shift; fi
-# name first last size stereo|mono style matte|specular|matte-sun|specular-sun|specular-dark-floor
+# name first last size stereo|mono style matte|specular|matte-sun|specular-sun|specular-sun-tall|specular-dark-floor
 sets=(
   "synth-train 1000 1106 256x512 mono classic matte"
   "stereo-train 1000 1064 256x512 stereo classic matte"
@@ -30,6 +30,9 @@ sets=(
   "sun-classic 1500 1539 256x512 stereo classic specular-sun"
   "darkfloor-noir 40700 40759 256x512 stereo noir specular-dark-floor"
   "darkfloor-dark 21100 21159 256x512 stereo dark specular-dark-floor"
+  "sunwall-dark 21200 21299 256x512 stereo dark specular-sun-tall"
+  "sunwall-classic 1600 1659 256x512 stereo classic specular-sun-tall"
+  "sunwall-noir 40800 40859 256x512 stereo noir specular-sun-tall"
   "heldout-classic-512 9000 9019 512x1024 stereo classic matte"
   "heldout-dark-512 29000 29019 512x1024 stereo dark matte"
   "heldout-spec-classic-512 9100 9119 512x1024 stereo classic specular"
@@ -38,6 +41,7 @@ sets=(
   "classroom-heldout-512 59000 59011 512x1024 stereo classroom specular"
   "heldout-sun-noir-512 49100 49109 512x1024 stereo noir specular-sun"
   "heldout-darkfloor-512 29200 29204 512x1024 stereo dark specular-dark-floor"
+  "heldout-sunwall-512 29300 29304 512x1024 stereo dark specular-sun-tall"
 )
 known=" $(for s in "${sets[@]}"; do echo -n "${s%% *} "; done)"
 for want in "$@"; do

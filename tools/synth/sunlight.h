@@ -22,7 +22,13 @@ namespace rig::synth {
 // walls), within 60 degrees of the window's inward normal, a warm white, strength 2.5-8x the median
 // direct shading. Sets scene.sun and returns true; returns false (no sun) for a room without
 // windows.
-bool addSunThroughWindow(Scene& scene, uint32_t seed);
+// With tallWindow (rig synth --sun-tall-window), that window's glass is first stretched to run
+// from just above the floor to just below the ceiling, a French window or glazed door; its old
+// frame and sill stay as a rail across the glass and cast their shadows too. Why: lrg360's
+// bedroom is lit through a glazed door, and its sun patch covers most of a wall (about 5 % of
+// the panorama, with the shadow of a mullion); our ordinary windows' patches cover 0.1-2.8 %,
+// mostly on the floor, and the nets trained with them still keep the bedroom's patch as paint.
+bool addSunThroughWindow(Scene& scene, uint32_t seed, bool tallWindow = false);
 
 // Whether the sun reaches `origin` (a point just off a surface): the ray towards the sun
 // leaves the room through window glass with nothing in between. False without a sun.

@@ -158,7 +158,7 @@ SynthResult synthesize(const SynthOptions& options) {
   }
   if (options.specular) applySpecularFinish(*result.scene, options.seed);
   if (options.darkFloor) applyDarkFloor(*result.scene, options.seed, options.specular);
-  if (options.sun) addSunThroughWindow(*result.scene, options.seed);
+  if (options.sun) addSunThroughWindow(*result.scene, options.seed, options.sunTallWindow);
   Scene& scene = *result.scene;
   if (options.board) {
     addBoard(scene, *options.board);
@@ -277,6 +277,7 @@ json sceneJson(const SynthResult& result, const SynthOptions& options) {
     const Sun& sun = *scene.sun;
     j["sun"] = {{"direction", toJson(sun.direction)},
                 {"through_window_light", sun.window},
+                {"tall_window", options.sunTallWindow},
                 {"strength_over_median_direct_shading", sun.strength},
                 {"shading", toJson(result.lightMap->sunShading())}};
   } else {

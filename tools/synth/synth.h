@@ -38,9 +38,10 @@ struct FisheyeSpec {
 struct SynthOptions {
   uint32_t seed = 1;
   RoomStyle style = RoomStyle::Classic;
-  bool specular = false;   // clear-coat reflections on the materials (applySpecularFinish)
-  bool sun = false;        // sunlight through one window's direction (addSunThroughWindow)
-  bool darkFloor = false;  // dark varnished planks (applyDarkFloor)
+  bool specular = false;       // clear-coat reflections on the materials (applySpecularFinish)
+  bool sun = false;            // sunlight through one window's direction (addSunThroughWindow)
+  bool sunTallWindow = false;  // with sun: that window stretched to the room's height
+  bool darkFloor = false;      // dark varnished planks (applyDarkFloor)
   int width = 1024, height = 512;
   double baseline = 0.2;
   std::optional<double> exposure;  // multiplier before sRGB encoding; default: automatic
