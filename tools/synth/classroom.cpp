@@ -38,9 +38,12 @@ void RoomBuilder::paintClassroomShell() {
   const Vector3d cream = uniform3(rng_, Vector3d(0.3, 0.28, 0.2), Vector3d(0.7, 0.65, 0.55));
   scene_.materials[0] = makeMaterial("classroom paint", Pattern::Paint, cream, cream, 1, rng_);
   const Vector3d brown = Vector3d(0.1, 0.065, 0.04) * uniform(rng_, 0.4, 2.5);
-  scene_.materials[1] =
-      makeMaterial("classroom boards", Pattern::Planks, brown, brown * uniform(rng_, 0.5, 0.8),
-                   uniform(rng_, 0.08, 0.2), rng_);
+  // Drawn in the order x86-64 builds evaluated them as arguments (last first), so renders there
+  // stay as they were and aarch64 draws the same room.
+  const double boardScale = uniform(rng_, 0.08, 0.2);
+  const double boardAccent = uniform(rng_, 0.5, 0.8);
+  scene_.materials[1] = makeMaterial("classroom boards", Pattern::Planks, brown,
+                                     brown * boardAccent, boardScale, rng_);
   const Vector3d pale = uniform3(rng_, Vector3d(0.45, 0.43, 0.38), Vector3d(0.75, 0.73, 0.68));
   scene_.materials[2] = makeMaterial("classroom ceiling", Pattern::Paint, pale, pale, 1, rng_);
   scene_.objects.front().materials = {scene_.materials[0].name, scene_.materials[1].name,
@@ -49,10 +52,15 @@ void RoomBuilder::paintClassroomShell() {
 
 // Warm mid-tone wood, as school desks and chairs are (lrg360's: linear about 0.25 / 0.17 / 0.08).
 Material RoomBuilder::classroomWood() {
-  const Vector3d hue(1.0, uniform(rng_, 0.65, 0.85), uniform(rng_, 0.35, 0.6));
+  // Drawn in the order x86-64 builds evaluated them as arguments (last first), so renders there
+  // stay as they were and aarch64 draws the same room.
+  const double blue = uniform(rng_, 0.35, 0.6);
+  const double green = uniform(rng_, 0.65, 0.85);
+  const Vector3d hue(1.0, green, blue);
   const Vector3d base = uniform(rng_, 0.15, 0.6) * hue;
-  return makeMaterial("desk wood", Pattern::Wood, base, base * uniform(rng_, 0.6, 0.85),
-                      uniform(rng_, 0.008, 0.025), rng_);
+  const double grainScale = uniform(rng_, 0.008, 0.025);
+  const double grainAccent = uniform(rng_, 0.6, 0.85);
+  return makeMaterial("desk wood", Pattern::Wood, base, base * grainAccent, grainScale, rng_);
 }
 
 // Wooden or painted panelling on every wall up to `height`, in front of the skirting.
@@ -122,8 +130,11 @@ void RoomBuilder::addDeskRows(int boardWallIndex) {
                        std::fabs((scene_.room.extent.y() * along.x()));
   for (double row = first; row < depth - 0.9; row += rowGap) {
     for (double column = 0.7; column < across - 0.6; column += columnGap) {
-      const Vector2d spot = board.start + along * (column + uniform(rng_, -0.08, 0.08)) +
-                            inward * (row + uniform(rng_, -0.08, 0.08));
+      // Inward first: the order x86-64 builds evaluated the two in.
+      const double inwardJitter = uniform(rng_, -0.08, 0.08);
+      const double alongJitter = uniform(rng_, -0.08, 0.08);
+      const Vector2d spot =
+          board.start + along * (column + alongJitter) + inward * (row + inwardJitter);
       Placement at;
       at.frame = yawFrame(yaw + uniform(rng_, -0.12, 0.12));
       at.origin = Vector3d(spot.x(), scene_.room.floorY, spot.y());

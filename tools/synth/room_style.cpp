@@ -17,8 +17,12 @@ using Eigen::Vector3d;
 // steel frames reflect 0.1-2 % (its ground truth is sRGB 3/255 there, about 0.1 % linear),
 // dark-stained oak 4-15 %, concrete 20-45 %, white ceilings 70-85 %.
 Vector3d grey(double value, std::mt19937& rng, double tint) {
-  const Vector3d shift(uniform(rng, -tint, tint), uniform(rng, -tint, tint),
-                       uniform(rng, -tint, tint));
+  // Drawn in the order x86-64 builds evaluated the constructor's arguments (last first), so
+  // renders there stay as they were and aarch64 draws the same room.
+  const double blue = uniform(rng, -tint, tint);
+  const double green = uniform(rng, -tint, tint);
+  const double red = uniform(rng, -tint, tint);
+  const Vector3d shift(red, green, blue);
   return (value * (Vector3d::Ones() + shift)).cwiseMax(0.0).cwiseMin(0.9);
 }
 
@@ -26,8 +30,9 @@ Material darkWall(const Material& original, std::mt19937& rng) {
   const double choice = uniform(rng);
   if (choice < 0.5) {
     const Vector3d base = grey(uniform(rng, 0.18, 0.45), rng, 0.04);
-    return makeMaterial("concrete", Pattern::Marble, base, base * uniform(rng, 0.55, 0.8),
-                        uniform(rng, 0.4, 1.5), rng);
+    const double scale = uniform(rng, 0.4, 1.5);  // before the accent, as on x86-64
+    const double accent = uniform(rng, 0.55, 0.8);
+    return makeMaterial("concrete", Pattern::Marble, base, base * accent, scale, rng);
   }
   if (choice < 0.72) {
     return makeMaterial("grey paint", Pattern::Paint, grey(uniform(rng, 0.12, 0.6), rng, 0.05),
@@ -48,8 +53,9 @@ Material darkFloor(const Material& original, std::mt19937& rng) {
   if (choice < 0.65) return darkPlanksMaterial("dark planks", 0.4, 2.2, rng);
   if (choice < 0.85) {
     const Vector3d base = grey(uniform(rng, 0.03, 0.2), rng, 0.05);
-    return makeMaterial("dark tiles", Pattern::Tiles, base, base * uniform(rng, 0.5, 1.5),
-                        uniform(rng, 0.3, 0.8), rng);
+    const double scale = uniform(rng, 0.3, 0.8);  // before the accent, as on x86-64
+    const double accent = uniform(rng, 0.5, 1.5);
+    return makeMaterial("dark tiles", Pattern::Tiles, base, base * accent, scale, rng);
   }
   return original;
 }

@@ -58,8 +58,11 @@ bool addSunThroughWindow(Scene& scene, uint32_t seed, bool tallWindow) {
   const Eigen::Vector3d side = down.cross(inward).normalized();
   const Eigen::Vector3d horizontal = std::cos(azimuth) * inward + std::sin(azimuth) * side;
   sun.direction = (std::cos(elevation) * horizontal + std::sin(elevation) * down).normalized();
-  sun.colour = Eigen::Vector3f(1.f, static_cast<float>(uniform(rng, 0.85, 0.95)),
-                               static_cast<float>(uniform(rng, 0.7, 0.85)));
+  // Blue before green: the order x86-64 builds evaluated the constructor's arguments in, so
+  // renders there stay as they were and aarch64 draws the same sun.
+  const float blue = static_cast<float>(uniform(rng, 0.7, 0.85));
+  const float green = static_cast<float>(uniform(rng, 0.85, 0.95));
+  sun.colour = Eigen::Vector3f(1.f, green, blue);
   sun.strength = uniform(rng, 2.5, 8.0);
   scene.sun = sun;
   return true;
