@@ -18,6 +18,7 @@
 #include "pipeline/core/parallel_for.h"
 #include "pipeline/envlight/near_field_light.h"
 #include "pipeline/insert/sphere_insert.h"
+#include "pipeline/rnnet/image_detail.h"
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/run_mirrored.h"
 #include "pipeline/rnnet/run_scaled.h"
@@ -205,6 +206,11 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     rnnet::Prediction prediction = runNet(run);
     result.normal = prediction.normal;
     rnnetReflectance = prediction.reflectance;
+    const int runHeight = rnnet::effectiveRunHeight(options.netHeight, srgb.rows);
+    if (runHeight > 0 && options.netDetail > 0.0) {
+      rnnetReflectance = rnnet::transferImageDetail(
+          rnnetReflectance, srgb, cv::Size(2 * runHeight, runHeight), options.netDetail);
+    }
     result.normalSource = model->isInt8() ? "rnnet int8" : "rnnet float";
   } else {
     result.normal = normalsFromDepth(result.depth.depth);

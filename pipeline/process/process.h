@@ -66,6 +66,12 @@ struct ProcessOptions {
   // RN-Net also run on the mirror image and the two averaged (pipeline/rnnet/run_mirrored.h):
   // one more net run (~0.15 s at 256x512). Measured end to end in the README (v4 int8).
   bool netMirror = true;
+  // When the net ran reduced: the full-size image's detail put back into its enlarged
+  // reflectance, (I / I enlarged from the net's size)^netDetail (pipeline/rnnet/image_detail.h);
+  // 0 = plain bilinear enlargement. Chosen by a rule fixed before scoring (docs/rnnet-training.md
+  // step 3v): 1 was the best of 0.25-1 on 30 held-out rooms (refined sMSE 0.945x of 0), then
+  // scored once on 35 others: 0.979x, bedroom 0.0202 -> 0.0199, classroom 0.0086 -> 0.0088.
+  double netDetail = 1.0;
   // The refinement's starting reflectance with a model: RN-Net's, or image / shading (as without
   // a model), or their per-pixel geometric mean.
   enum class CoarseReflectance { Net, Shading, Blend };

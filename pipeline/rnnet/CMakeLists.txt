@@ -6,6 +6,7 @@ add_library(rig_rnnet
   crc32.cpp
   depth_normals.cpp
   graph.cpp
+  image_detail.cpp
   int8_kernel.cpp
   kernel_scalar.cpp
   model.cpp

@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+
+#include <opencv2/imgproc.hpp>
 
 #include "pipeline/core/checksum.h"
 #include "pipeline/core/image_io.h"
@@ -102,6 +105,45 @@ TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectanc
                             reflectance["off"].total() / 3;
   EXPECT_GT(meanChange, 1e-4) << "the mirrored run was not used";
   EXPECT_LT(meanChange, 0.1) << "the average is far from a single run";
+}
+
+// With the net run reduced (here 128 rows of a 256-row room), the image's detail goes back into
+// its enlarged reflectance by default (--net-detail 1): manifest.json records it, and the coarse
+// reflectance has more fine structure than the plain enlargement (--net-detail 0).
+TEST_F(ProcessCli, ImageDetailIsOnByDefaultRecordedAndSharpensTheReflectance) {
+  const fs::path bigRoom = root_ / "room256";
+  const auto synth =
+      runRig("synth --seed 4 --size 256x512 --supersample 1 --out " + bigRoom.string());
+  ASSERT_EQ(synth.exitCode, 0) << synth.output;
+  const auto fineStructure = [](const cv::Mat& reflectance) {
+    cv::Mat grey, blurred;
+    cv::cvtColor(reflectance, grey, cv::COLOR_BGR2GRAY);
+    cv::GaussianBlur(grey, blurred, cv::Size(5, 5), 0);
+    return cv::norm(grey, blurred, cv::NORM_L1) / grey.total();
+  };
+  std::map<std::string, double> structure;
+  for (const std::string mode : {"default", "0"}) {
+    const fs::path out = root_ / ("detail_" + mode);
+    const std::string flag = mode == "default" ? "" : " --net-detail 0";
+    const auto run = runRig("process --top " + (bigRoom / "top.png").string() + " --bottom " +
+                            (bigRoom / "bottom.png").string() +
+                            " --baseline 0.2 --net-height 128 --net-mirror off --quiet" + flag +
+                            " --out " + out.string());
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    std::ifstream in(out / "manifest.json");
+    const nlohmann::json manifest = nlohmann::json::parse(in);
+    EXPECT_EQ(manifest["parameters"]["net"]["detail"].get<double>(), mode == "default" ? 1.0 : 0.0);
+    structure[mode] = fineStructure(rig::readExr((out / "reflectance.exr").string()));
+  }
+  std::printf("fine structure of the coarse reflectance: %.5f with detail, %.5f without\n",
+              structure["default"], structure["0"]);
+  EXPECT_GT(structure["default"], 1.3 * structure["0"])
+      << "fine structure " << structure["default"] << " vs " << structure["0"];
+  const auto refused = runRig("process " + pairArgs() + " --net-detail -1 --quiet --out " +
+                              (root_ / "detail_bad").string());
+  EXPECT_NE(refused.exitCode, 0);
+  EXPECT_NE(refused.output.find("--net-detail"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(root_ / "detail_bad"));
 }
 
 // --refine-unexplained takes pixels out of the refinement's data term (with the net's start;

@@ -96,6 +96,10 @@ int runProcess(int argc, char** argv) {
              std::to_string(rig::process::ProcessOptions().netHeight))
       .value("net-mirror", "on|off",
              "also run RN-Net on the mirror image and average the two (one more net run)", "on")
+      .value("net-detail", "A",
+             "put the full-size image's detail back into the net's enlarged reflectance, "
+             "(image / image at the net's size)^A; 0 = plain enlargement",
+             shortNumber(rig::process::ProcessOptions().netDetail))
       .value("depth", "EXR", "known depth (e.g. ground truth) instead of stereo, for experiments")
       .value("normals", "EXR|PNG",
              "known normals (EXR xyz or the lrg360 PNG code) instead of estimated, for experiments")
@@ -194,6 +198,10 @@ int runProcess(int argc, char** argv) {
     throw rig::cli::UsageError("--net-mirror: '" + netMirror + "' is neither on nor off");
   }
   settings.netMirror = netMirror == "on";
+  const double netDetail = options.number("net-detail");
+  if (!(netDetail >= 0.0 && netDetail <= 2.0))
+    throw rig::cli::UsageError("--net-detail must be between 0 and 2");
+  settings.netDetail = netDetail;
   settings.netHeight = static_cast<int>(options.integer("net-height"));
   if (settings.netHeight < 0 || settings.netHeight > 8192) {
     throw rig::cli::UsageError("--net-height must be 0..8192");
@@ -302,7 +310,10 @@ int runProcess(int argc, char** argv) {
         {"threads", settings.threads},
         {"sphere_radius_m", settings.sphereRadius},
         {"map_height", settings.mapHeight > 0 ? settings.mapHeight : capture.top.rows},
-        {"net", {{"height", settings.netHeight}, {"mirror", settings.netMirror}}},
+        {"net",
+         {{"height", settings.netHeight},
+          {"mirror", settings.netMirror},
+          {"detail", settings.netDetail}}},
         {"refine",
          {{"lambda_reflectance", settings.refine.lambdaReflectance},
           {"lambda_shading", settings.refine.lambdaShading},
