@@ -208,8 +208,9 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     rnnetReflectance = prediction.reflectance;
     const int runHeight = rnnet::effectiveRunHeight(options.netHeight, srgb.rows);
     if (runHeight > 0 && options.netDetail > 0.0) {
+      // The 8-bit top (what srgb was made from) linearises by table.
       rnnetReflectance = rnnet::transferImageDetail(
-          rnnetReflectance, srgb, cv::Size(2 * runHeight, runHeight), options.netDetail);
+          rnnetReflectance, capture.top, cv::Size(2 * runHeight, runHeight), options.netDetail);
     }
     result.normalSource = model->isInt8() ? "rnnet int8" : "rnnet float";
   } else {

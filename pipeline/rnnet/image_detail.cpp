@@ -30,18 +30,20 @@ cv::Mat transferImageDetail(const cv::Mat& reflectance, const cv::Mat& image, cv
   cv::resize(small, smooth, image.size(), 0, 0, cv::INTER_LINEAR);
   cv::Mat out(reflectance.size(), CV_32FC3);
   const float a = static_cast<float>(exponent);
+  const int values = out.cols * 3;
   for (int v = 0; v < out.rows; ++v) {
-    const auto* r = reflectance.ptr<cv::Vec3f>(v);
-    const auto* i = linear.ptr<cv::Vec3f>(v);
-    const auto* s = smooth.ptr<cv::Vec3f>(v);
-    auto* o = out.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < out.cols; ++u) {
-      for (int c = 0; c < 3; ++c) {
-        const float ratio =
-            std::clamp((i[u][c] + kFloor) / (s[u][c] + kFloor), 1.f / kMaxRatio, kMaxRatio);
-        o[u][c] = std::clamp(r[u][c] * std::pow(ratio, a), 0.f, 1.f);
-      }
+    const float* r = reflectance.ptr<float>(v);
+    const float* i = linear.ptr<float>(v);
+    const float* s = smooth.ptr<float>(v);
+    float* o = out.ptr<float>(v);
+    for (int k = 0; k < values; ++k) {
+      o[k] = std::clamp((i[k] + kFloor) / (s[k] + kFloor), 1.f / kMaxRatio, kMaxRatio);
     }
+    // pow only when needed: at the default a = 1 it would be most of the stage's time.
+    if (a != 1.f) {
+      for (int k = 0; k < values; ++k) o[k] = std::pow(o[k], a);
+    }
+    for (int k = 0; k < values; ++k) o[k] = std::clamp(r[k] * o[k], 0.f, 1.f);
   }
   return out;
 }
