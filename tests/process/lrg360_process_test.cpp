@@ -4,8 +4,9 @@
 // classroom) and keeps the bedroom's reflectance, which does not beat the paper yet, from
 // sliding back past the shipped figure (v9, v6's net with two more pairs of reflectance decoders
 // averaged in, one of them trained with sun-lit rooms, int8 calibrated on stereo depth, the
-// mirrored net run, the floors' unexplained light out of the refinement's data term: 0.0202 /
-// 0.0268; bound 3 % above it, room for floating-point differences between compilers and ISAs).
+// mirrored net run, the image's detail put back into the enlarged reflectance, the floors'
+// unexplained light out of the refinement's data term: 0.0198 / 0.0262; bound 3 % above it,
+// room for floating-point differences between compilers and ISAs).
 // Skips without
 // ../shared/data.
 #include <gtest/gtest.h>
@@ -67,7 +68,7 @@ TEST_P(Lrg360Process, ScoresStayBelowTheirBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Lrg360Process,
-                         ::testing::Values(Bounds{"bedroom", 12.69, 16.94, 0.0208, 0.0276},
+                         ::testing::Values(Bounds{"bedroom", 12.69, 16.94, 0.0204, 0.0270},
                                            Bounds{"classroom", 14.20, 17.97, 0.0108, 0.0133}),
                          [](const ::testing::TestParamInfo<Bounds>& info) {
                            return std::string(info.param.scene);
