@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "pipeline/core/image_io.h"
+#include "pipeline/rnnet/image_detail.h"
 #include "tests/support/rig_cli.h"
 
 namespace {
@@ -179,6 +180,29 @@ TEST_F(RnnetCli, NetHeightRunsTheNetSmallerAndEnlargesItsOutputs) {
   EXPECT_EQ(half.size(), cv::Size(512, 256));
   EXPECT_EQ(cv::norm(byDefault, fullSize, cv::NORM_INF), 0.0);  // 256 rows is the input's size
   EXPECT_GT(cv::norm(half, fullSize, cv::NORM_INF), 1e-3);
+}
+
+// --detail A multiplies the enlarged reflectance by the image's own detail (image over its
+// reduced-and-enlarged copy)^A: the same as transferImageDetail on the plain run, off by default.
+TEST_F(RnnetCli, DetailPutsTheImagesFineStructureBackIntoTheEnlargedReflectance) {
+  if (!fs::exists(kInt8Model)) GTEST_SKIP() << "no shipped model at " << kInt8Model;
+  writePatternedInput(256, 2.0f);
+  const auto rnnet = [&](const std::string& extra, const std::string& out) {
+    return reflectanceOfPatternedInput(256, " --threads 1 --net-height 128" + extra, out);
+  };
+  const cv::Mat plain = rnnet("", "plain");
+  const cv::Mat detailed = rnnet(" --detail 1", "detailed");
+  ASSERT_FALSE(plain.empty() || detailed.empty());
+  cv::Mat image = rig::readPng(in("top256.png")), imageF;
+  image.convertTo(imageF, CV_32FC3, 1.0 / 255.0);
+  const cv::Mat expected = rig::rnnet::transferImageDetail(plain, imageF, cv::Size(256, 128), 1.0);
+  EXPECT_GT(cv::norm(detailed, plain, cv::NORM_INF), 1e-2) << "the detail changed nothing";
+  EXPECT_LT(cv::norm(detailed, expected, cv::NORM_INF), 1e-4);
+  const RigRun refused = runRig("rnnet --top " + in("top256.png") + " --depth " +
+                                in("depth256.exr") + " --detail -1 --out " + in("bad"));
+  EXPECT_NE(refused.exitCode, 0);
+  EXPECT_NE(refused.output.find("--detail"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(in("bad")));
 }
 
 // On a 512x1024 input, the default is the training size: the same outputs as --net-height 256,

@@ -10,6 +10,7 @@
 #include "pipeline/core/normal_codec.h"
 #include "pipeline/process/process.h"
 #include "pipeline/rnnet/depth_normals.h"
+#include "pipeline/rnnet/image_detail.h"
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/run_mirrored.h"
 #include "pipeline/rnnet/run_scaled.h"
@@ -41,6 +42,11 @@ int runRnnet(int argc, char** argv) {
              "outputs to the input's size, as `rig process` does; 0 = at the input's size "
              "(a larger H does too)",
              std::to_string(rig::process::ProcessOptions().netHeight))
+      .value("detail", "A",
+             "when the net runs reduced, put the image's fine detail back into the enlarged "
+             "reflectance, (image / image at the net's size)^A, as `rig process` does by default "
+             "with A = 1; 0 = plain enlargement",
+             "0")
       .value("threads", "N", "worker threads", "2")
       .required("out", "DIR", "output folder (written as DIR.partial, then moved into place)");
   if (!options.parse(argc, argv)) return 0;
@@ -48,6 +54,8 @@ int runRnnet(int argc, char** argv) {
   if (threads < 1 || threads > 256) throw rig::cli::UsageError("--threads must be 1..256");
   const long netHeight = options.integer("net-height");
   if (netHeight < 0 || netHeight > 8192) throw rig::cli::UsageError("--net-height must be 0..8192");
+  const double detail = options.number("detail");
+  if (!(detail >= 0.0 && detail <= 2.0)) throw rig::cli::UsageError("--detail must be 0..2");
   const std::string modelPath =
       options.has("model")
           ? options.text("model")
@@ -74,9 +82,13 @@ int runRnnet(int argc, char** argv) {
   rig::rnnet::RunOptions run;
   run.threads = static_cast<int>(threads);
   const bool mirror = options.flagSet("mirror");
-  const rig::rnnet::Prediction prediction =
+  rig::rnnet::Prediction prediction =
       mirror ? rig::rnnet::runMirrorAveraged(model, in.srgb, in.depth, run, runHeight)
              : rig::rnnet::runAtHeight(model, in.srgb, in.depth, run, runHeight);
+  if (runHeight > 0 && detail > 0.0) {
+    prediction.reflectance = rig::rnnet::transferImageDetail(
+        prediction.reflectance, in.srgb, cv::Size(2 * runHeight, runHeight), detail);
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
