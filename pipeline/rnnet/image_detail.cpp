@@ -14,8 +14,10 @@ namespace rig::rnnet {
 cv::Mat transferImageDetail(const cv::Mat& reflectance, const cv::Mat& image, cv::Size runSize,
                             double exponent) {
   if (reflectance.type() != CV_32FC3 || reflectance.size() != image.size() ||
-      image.channels() != 3) {
-    throw Error("image detail: reflectance (CV_32FC3) and image (3 channels) must have one size");
+      (image.type() != CV_8UC3 && image.type() != CV_32FC3)) {
+    throw Error(
+        "image detail: reflectance (CV_32FC3) and image (CV_8UC3 or CV_32FC3 sRGB) must have "
+        "one size");
   }
   if (!(exponent >= 0.0) || !std::isfinite(exponent)) {
     throw Error("image detail: the exponent must be a finite number >= 0");

@@ -73,6 +73,8 @@ TEST(ImageDetail, RefusesMismatchedSizesAndBadExponents) {
   const FramedWall wall;
   const cv::Mat smaller(16, 32, CV_32FC3, cv::Scalar::all(0.3));
   EXPECT_THROW(transferImageDetail(smaller, wall.image, cv::Size(16, 8), 1.0), Error);
+  const cv::Mat sixteenBit(32, 64, CV_16UC3, cv::Scalar::all(1000));
+  EXPECT_THROW(transferImageDetail(wall.reflectance, sixteenBit, cv::Size(32, 16), 1.0), Error);
   EXPECT_THROW(transferImageDetail(wall.reflectance, wall.image, cv::Size(32, 16), -1.0), Error);
   EXPECT_THROW(transferImageDetail(wall.reflectance, wall.image, cv::Size(32, 16), NAN), Error);
 }
