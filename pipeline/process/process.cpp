@@ -206,12 +206,10 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     rnnet::Prediction prediction = runNet(run);
     result.normal = prediction.normal;
     rnnetReflectance = prediction.reflectance;
-    const int runHeight = rnnet::effectiveRunHeight(options.netHeight, srgb.rows);
-    if (runHeight > 0 && options.netDetail > 0.0) {
-      // The 8-bit top (what srgb was made from) linearises by table.
-      rnnetReflectance = rnnet::transferImageDetail(
-          rnnetReflectance, capture.top, cv::Size(2 * runHeight, runHeight), options.netDetail);
-    }
+    // The 8-bit top (what srgb was made from) linearises by table.
+    rnnetReflectance = rnnet::transferImageDetail(
+        rnnetReflectance, capture.top, rnnet::effectiveRunHeight(options.netHeight, srgb.rows),
+        options.netDetail);
     result.normalSource = model->isInt8() ? "rnnet int8" : "rnnet float";
   } else {
     result.normal = normalsFromDepth(result.depth.depth);

@@ -8,10 +8,11 @@
 
 #include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
+#include "pipeline/rnnet/run_scaled.h"
 
 namespace rig::rnnet {
 
-cv::Mat transferImageDetail(const cv::Mat& reflectance, const cv::Mat& image, cv::Size runSize,
+cv::Mat transferImageDetail(const cv::Mat& reflectance, const cv::Mat& image, int runHeight,
                             double exponent) {
   if (reflectance.type() != CV_32FC3 || reflectance.size() != image.size() ||
       (image.type() != CV_8UC3 && image.type() != CV_32FC3)) {
@@ -22,7 +23,8 @@ cv::Mat transferImageDetail(const cv::Mat& reflectance, const cv::Mat& image, cv
   if (!(exponent >= 0.0) || !std::isfinite(exponent)) {
     throw Error("image detail: the exponent must be a finite number >= 0");
   }
-  if (exponent == 0.0 || runSize == image.size()) return reflectance.clone();
+  if (exponent == 0.0 || effectiveRunHeight(runHeight, image.rows) == 0) return reflectance.clone();
+  const cv::Size runSize(2 * runHeight, runHeight);
   // Below this (linear) the ratio is noise; it also keeps black pixels from dividing by zero.
   constexpr float kFloor = 1e-3f;
   constexpr float kMaxRatio = 5.f;

@@ -23,13 +23,13 @@ struct FramedWall {
 
 TEST(ImageDetail, ExponentZeroChangesNothing) {
   const FramedWall wall;
-  const cv::Mat out = transferImageDetail(wall.reflectance, wall.image, cv::Size(32, 16), 0.0);
+  const cv::Mat out = transferImageDetail(wall.reflectance, wall.image, 16, 0.0);
   EXPECT_EQ(cv::norm(out, wall.reflectance, cv::NORM_INF), 0.0);
 }
 
 TEST(ImageDetail, DarkensTheThinFrameAndLeavesTheFlatWallAsItWas) {
   const FramedWall wall;
-  const cv::Mat out = transferImageDetail(wall.reflectance, wall.image, cv::Size(32, 16), 1.0);
+  const cv::Mat out = transferImageDetail(wall.reflectance, wall.image, 16, 1.0);
   ASSERT_EQ(out.size(), wall.reflectance.size());
   // Far from the frame the image is flat: the ratio is 1.
   EXPECT_NEAR(out.at<cv::Vec3f>(10, 50)[0], 0.3f, 1e-5f);
@@ -44,8 +44,8 @@ TEST(ImageDetail, DarkensTheThinFrameAndLeavesTheFlatWallAsItWas) {
 
 TEST(ImageDetail, HalfTheExponentIsTheSquareRootOfTheRatio) {
   const FramedWall wall;
-  const cv::Mat full = transferImageDetail(wall.reflectance, wall.image, cv::Size(32, 16), 1.0);
-  const cv::Mat half = transferImageDetail(wall.reflectance, wall.image, cv::Size(32, 16), 0.5);
+  const cv::Mat full = transferImageDetail(wall.reflectance, wall.image, 16, 1.0);
+  const cv::Mat half = transferImageDetail(wall.reflectance, wall.image, 16, 0.5);
   const float ratioFull = full.at<cv::Vec3f>(10, 21)[0] / 0.3f;
   const float ratioHalf = half.at<cv::Vec3f>(10, 21)[0] / 0.3f;
   EXPECT_NEAR(ratioHalf, std::sqrt(ratioFull), 1e-4f);
@@ -55,7 +55,7 @@ TEST(ImageDetail, ResultStaysWithinZeroAndOne) {
   cv::Mat image(16, 32, CV_32FC3);
   cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(1));
   const cv::Mat reflectance(16, 32, CV_32FC3, cv::Scalar::all(0.9));
-  const cv::Mat out = transferImageDetail(reflectance, image, cv::Size(8, 4), 1.0);
+  const cv::Mat out = transferImageDetail(reflectance, image, 4, 1.0);
   double lo = 0, hi = 0;
   cv::minMaxLoc(out.reshape(1), &lo, &hi);
   EXPECT_GE(lo, 0.9 / 5 - 1e-6);
@@ -65,18 +65,18 @@ TEST(ImageDetail, ResultStaysWithinZeroAndOne) {
 
 TEST(ImageDetail, AtTheNetsOwnSizeNothingChanges) {
   const FramedWall wall;
-  const cv::Mat out = transferImageDetail(wall.reflectance, wall.image, wall.image.size(), 1.0);
+  const cv::Mat out = transferImageDetail(wall.reflectance, wall.image, wall.image.rows, 1.0);
   EXPECT_EQ(cv::norm(out, wall.reflectance, cv::NORM_INF), 0.0);
 }
 
 TEST(ImageDetail, RefusesMismatchedSizesAndBadExponents) {
   const FramedWall wall;
   const cv::Mat smaller(16, 32, CV_32FC3, cv::Scalar::all(0.3));
-  EXPECT_THROW(transferImageDetail(smaller, wall.image, cv::Size(16, 8), 1.0), Error);
+  EXPECT_THROW(transferImageDetail(smaller, wall.image, 8, 1.0), Error);
   const cv::Mat sixteenBit(32, 64, CV_16UC3, cv::Scalar::all(1000));
-  EXPECT_THROW(transferImageDetail(wall.reflectance, sixteenBit, cv::Size(32, 16), 1.0), Error);
-  EXPECT_THROW(transferImageDetail(wall.reflectance, wall.image, cv::Size(32, 16), -1.0), Error);
-  EXPECT_THROW(transferImageDetail(wall.reflectance, wall.image, cv::Size(32, 16), NAN), Error);
+  EXPECT_THROW(transferImageDetail(wall.reflectance, sixteenBit, 16, 1.0), Error);
+  EXPECT_THROW(transferImageDetail(wall.reflectance, wall.image, 16, -1.0), Error);
+  EXPECT_THROW(transferImageDetail(wall.reflectance, wall.image, 16, NAN), Error);
 }
 
 }  // namespace

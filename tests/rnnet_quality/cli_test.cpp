@@ -195,7 +195,7 @@ TEST_F(RnnetCli, DetailPutsTheImagesFineStructureBackIntoTheEnlargedReflectance)
   ASSERT_FALSE(plain.empty() || detailed.empty());
   cv::Mat image = rig::readPng(in("top256.png")), imageF;
   image.convertTo(imageF, CV_32FC3, 1.0 / 255.0);
-  const cv::Mat expected = rig::rnnet::transferImageDetail(plain, imageF, cv::Size(256, 128), 1.0);
+  const cv::Mat expected = rig::rnnet::transferImageDetail(plain, imageF, 128, 1.0);
   EXPECT_GT(cv::norm(detailed, plain, cv::NORM_INF), 1e-2) << "the detail changed nothing";
   EXPECT_LT(cv::norm(detailed, expected, cv::NORM_INF), 1e-4);
   const RigRun refused = runRig("rnnet --top " + in("top256.png") + " --depth " +

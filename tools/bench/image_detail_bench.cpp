@@ -33,7 +33,8 @@ void BM_ImageDetail(benchmark::State& state) {
   cv::Mat image;  // the 8-bit top image, as rig process passes it
   randomMap(kFull, 3).convertTo(image, CV_8UC3, 255.0);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(rig::rnnet::transferImageDetail(reflectance, image, kNet, 1.0).data);
+    benchmark::DoNotOptimize(
+        rig::rnnet::transferImageDetail(reflectance, image, kNet.height, 1.0).data);
   }
 }
 

@@ -85,10 +85,8 @@ int runRnnet(int argc, char** argv) {
   rig::rnnet::Prediction prediction =
       mirror ? rig::rnnet::runMirrorAveraged(model, in.srgb, in.depth, run, runHeight)
              : rig::rnnet::runAtHeight(model, in.srgb, in.depth, run, runHeight);
-  if (runHeight > 0 && detail > 0.0) {
-    prediction.reflectance = rig::rnnet::transferImageDetail(
-        prediction.reflectance, in.srgb, cv::Size(2 * runHeight, runHeight), detail);
-  }
+  prediction.reflectance =
+      rig::rnnet::transferImageDetail(prediction.reflectance, in.srgb, runHeight, detail);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
