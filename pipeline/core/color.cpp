@@ -35,7 +35,10 @@ cv::Mat srgbToLinear(const cv::Mat& encoded) {
     return linear;
   }
   encoded.convertTo(linear, CV_MAKETYPE(CV_32F, encoded.channels()));
-  linear.forEach<float>([](float& c, const int*) { c = srgbToLinear(c); });
+  // Every value, not every pixel: forEach<float> on a 3-channel image walks only a third of it.
+  const size_t n = linear.total() * linear.channels();
+  float* values = linear.ptr<float>();  // convertTo's output is continuous
+  for (size_t i = 0; i < n; ++i) values[i] = srgbToLinear(values[i]);
   return linear;
 }
 

@@ -42,6 +42,21 @@ TEST(Color, EightBitImagesRoundTrip) {
   EXPECT_EQ(enc.at<uint8_t>(2), 255);
 }
 
+// A float image linearises every value, whatever its channel count: the 3-channel float path
+// once converted only the first third of each row (forEach<float> walks pixels, not values).
+TEST(Color, FloatImagesLineariseEveryChannelOfEveryColumn) {
+  for (int channels : {1, 3}) {
+    cv::Mat eight(4, 60, CV_8UC(channels));
+    cv::randu(eight, 0, 256);
+    cv::Mat encoded;
+    eight.convertTo(encoded, CV_32FC(channels), 1.0 / 255.0);
+    const cv::Mat fromFloat = srgbToLinear(encoded);
+    const cv::Mat fromTable = srgbToLinear(eight);
+    ASSERT_EQ(fromFloat.type(), CV_32FC(channels));
+    EXPECT_LT(cv::norm(fromFloat, fromTable, cv::NORM_INF), 1e-6) << channels << " channels";
+  }
+}
+
 // The table encoder must give exactly the direct formula: every 64th float bit pattern in
 // [0, 1.5] (about 17 M values, so every level boundary is crossed many times), and the
 // neighbours of each boundary.
