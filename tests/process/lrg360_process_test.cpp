@@ -5,7 +5,7 @@
 // sliding back past the shipped figure (v9, v6's net with two more pairs of reflectance decoders
 // averaged in, one of them trained with sun-lit rooms, int8 calibrated on stereo depth, the
 // mirrored net run, the image's detail put back into the enlarged reflectance, the floors'
-// unexplained light out of the refinement's data term: 0.0198 / 0.0262; bound 3 % above it,
+// unexplained light out of the refinement's data term: 0.0198 / 0.0261; bound 3 % above it,
 // room for floating-point differences between compilers and ISAs).
 // Skips without
 // ../shared/data.
