@@ -2,11 +2,46 @@
 #include "drivers/fake/replay_camera.h"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "drivers/log.h"
 
 namespace rig::drivers {
+
+namespace {
+
+// The manual exposure (100 us units) a control set asks for; 0 = automatic or unknown.
+int manualExposure(const CameraControls& controls) {
+  if (controls.autoExposure.value_or(true) || !controls.exposureTime100us) return 0;
+  return std::max(*controls.exposureTime100us, 0);
+}
+
+// The frame as the camera would have taken it with `gain` times the light: in linear light
+// (the sRGB curve; the device's own curve is not known), clipped where the sensor saturates.
+// The curve is written out here rather than taken from pipeline/core so the drivers stay free
+// of the pipeline.
+cv::Mat exposeBy(const cv::Mat& rgb, double gain) {
+  cv::Mat table(1, 256, CV_8U);
+  for (int i = 0; i < 256; ++i) {
+    const double c = i / 255.0;
+    const double linear = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+    const double exposed = std::min(1.0, gain * linear);
+    const double encoded =
+        exposed <= 0.0031308 ? 12.92 * exposed : 1.055 * std::pow(exposed, 1 / 2.4) - 0.055;
+    table.at<uint8_t>(i) = static_cast<uint8_t>(std::lround(encoded * 255.0));
+  }
+  cv::Mat out;
+  cv::LUT(rgb, table, out);
+  return out;
+}
+
+}  // namespace
 
 ReplayCamera::ReplayCamera(std::shared_ptr<const Recording> recording, std::string cameraId,
                            ReplayTiming timing, ReplayFaults faults, Clock& clock)
@@ -138,6 +173,18 @@ int ReplayCamera::nextFrame(Frame& frame, int timeoutMs) {
   }
   frame = Frame{};
   frame.image = decodeImageBytes(bytes);
+  // A manual exposure other than the recording's changes the picture as it would on the
+  // device (bracketing replays this way), so the bytes are encoded again from the result.
+  const int recordedExposure = manualExposure(recordedControlsAt(recorded.monotonicNs));
+  const int exposure = manualExposure(controls_);
+  if (!faults_.ignoresExposure && !frame.image.empty() && recordedExposure > 0 && exposure > 0 &&
+      exposure != recordedExposure) {
+    frame.image = exposeBy(frame.image, static_cast<double>(exposure) / recordedExposure);
+    cv::Mat bgr;
+    cv::cvtColor(frame.image, bgr, cv::COLOR_RGB2BGR);
+    bytes.clear();
+    cv::imencode(recorded.encoding == FrameEncoding::Png ? ".png" : ".jpg", bgr, bytes);
+  }
   frame.encoded = std::move(bytes);
   frame.encoding = recorded.encoding;
   frame.monotonicNs = recorded.monotonicNs;
@@ -148,6 +195,19 @@ int ReplayCamera::nextFrame(Frame& frame, int timeoutMs) {
     return -EBADMSG;
   }
   return 0;
+}
+
+CameraControls ReplayCamera::recordedControlsAt(int64_t monotonicNs) const {
+  CameraControls controls;
+  if (const RecordedCamera* camera = recording_->camera(cameraId_)) controls = camera->controls;
+  for (const RecordedControlChange& change : recording_->controlChanges) {
+    if (change.camera != cameraId_ || change.monotonicNs > monotonicNs) continue;
+    if (change.controls.autoExposure) controls.autoExposure = change.controls.autoExposure;
+    if (change.controls.exposureTime100us) {
+      controls.exposureTime100us = change.controls.exposureTime100us;
+    }
+  }
+  return controls;
 }
 
 int ReplayCamera::setControls(const CameraControls& controls) {

@@ -1,5 +1,7 @@
 // A camera that plays one camera of a recording, with its original timing or as fast as
-// possible, and can drop frames, corrupt frames, and unplug and replug at a given frame.
+// possible, and can drop frames, corrupt frames, and unplug and replug at a given frame. A
+// manual exposure set during replay brightens or darkens the frames by its ratio to the
+// recording's (in linear light, clipped), as the device would.
 #pragma once
 
 #include <deque>
@@ -22,6 +24,9 @@ struct ReplayFaults {
   // fails with -ENODEV until replugAfterNs have passed on the clock.
   std::optional<uint64_t> unplugAtSequence;
   int64_t replugAfterNs = 500000000;
+  // Accepts manual exposures and reports them back but sends the picture unchanged, as some
+  // UVC firmware does.
+  bool ignoresExposure = false;
 };
 
 class ReplayCamera final : public Camera {
@@ -51,6 +56,8 @@ class ReplayCamera final : public Camera {
 
  private:
   void pushEvent(CameraEvent::Kind kind, uint64_t count = 0);
+  // The exposure controls in force when the recording took a frame at monotonicNs.
+  CameraControls recordedControlsAt(int64_t monotonicNs) const;
 
   std::shared_ptr<const Recording> recording_;
   std::string cameraId_;

@@ -15,6 +15,7 @@
 #include "pipeline/core/checksum.h"
 #include "pipeline/core/error.h"
 #include "pipeline/process/process.h"
+#include "pipeline/process/process_parameters.h"
 #include "pipeline/process/result_writer.h"
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/shipped_model.h"
@@ -189,14 +190,22 @@ JobOutcome JobRunner::process(const std::string& name) {
                                     calibration::RigCamera::Top, name + "/" + file));
           times.push_back(e.at("exposure_time_100us").get<int>());
         }
-        capture.topLinear = toProcessingSize(mergeBracket(images, times), settings_.processHeight);
-        processing["hdr"] = "debevec merge of " + std::to_string(images.size()) + " exposures";
+        try {
+          capture.topLinear =
+              toProcessingSize(mergeBracket(images, times), settings_.processHeight);
+          processing["hdr"] = "debevec merge of " + std::to_string(images.size()) + " exposures";
+        } catch (const rig::Error& error) {
+          // The locked exposure's frame still makes a result; the reason stays on record.
+          processing["hdr"] = std::string("not merged, processed from top.png: ") + error.what();
+          logTo("process", drivers::LogLevel::Warning, name + ": " + error.what());
+        }
       }
       process::ProcessOptions options;
       options.threads = settings_.threads;
       options.shading.threads = settings_.threads;
       options.refine.threads = settings_.threads;
       options.shading.probeSpacing = settings_.shadingProbeSpacing;
+      processing.update(process::processParameters(options, capture.top.rows));
       const process::ProcessResult result = process::processCapture(capture, model_.get(), options);
       staging = store_.with([&](storage::CaptureStore& s) { return s.beginResult(name); });
       process::WriteOptions write;

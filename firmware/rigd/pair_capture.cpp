@@ -1,6 +1,7 @@
 // Pair selection with retries, exposure bracketing and the capture's metadata.
 #include "firmware/rigd/pair_capture.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -200,11 +201,29 @@ cv::Mat mergeBracket(const std::vector<cv::Mat>& rgb8, const std::vector<int>& e
     cv::cvtColor(rgb8[i], bgr[i], cv::COLOR_RGB2BGR);
     seconds.push_back(static_cast<float>(exposure100us[i] * 1e-4));
   }
+  // A camera that ignored the exposure control sent the same picture each time: Debevec's
+  // fit then has nothing to recover and returns a black or meaningless map. The longest
+  // exposure must be visibly brighter than the shortest (2 grey levels on the mean).
+  const auto shortest = std::min_element(exposure100us.begin(), exposure100us.end());
+  const auto longest = std::max_element(exposure100us.begin(), exposure100us.end());
+  const double meanShort = cv::mean(rgb8[shortest - exposure100us.begin()])[1];
+  const double meanLong = cv::mean(rgb8[longest - exposure100us.begin()])[1];
+  if (*longest <= *shortest || meanLong < meanShort + 2.0) {
+    throw rig::Error("bracketing: the exposures do not differ (green mean " +
+                     std::to_string(meanShort) + " at " + std::to_string(*shortest) +
+                     " x 100 us, " + std::to_string(meanLong) + " at " + std::to_string(*longest) +
+                     "): the camera did not apply the exposure control");
+  }
   cv::Mat response, hdr, rgb;
   cv::createCalibrateDebevec()->process(bgr, response, seconds);
   cv::createMergeDebevec()->process(bgr, hdr, seconds, response);
   cv::cvtColor(hdr, rgb, cv::COLOR_BGR2RGB);
   cv::patchNaNs(rgb, 0);
+  double maxValue = 0;
+  cv::minMaxLoc(rgb.reshape(1), nullptr, &maxValue);
+  if (!(maxValue > 0) || !cv::checkRange(rgb)) {
+    throw rig::Error("bracketing: the merged exposures give no usable radiance");
+  }
   return rgb;
 }
 

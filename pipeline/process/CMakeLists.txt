@@ -2,6 +2,7 @@
 add_library(rig_process
   contact_sheet.cpp
   process.cpp
+  process_parameters.cpp
   result_writer.cpp
 )
 target_link_libraries(rig_process PUBLIC

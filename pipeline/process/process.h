@@ -69,8 +69,8 @@ struct ProcessOptions {
   // When the net ran reduced: the full-size image's detail put back into its enlarged
   // reflectance, (I / I enlarged from the net's size)^netDetail (pipeline/rnnet/image_detail.h);
   // 0 = plain bilinear enlargement. Chosen by a rule fixed before scoring (docs/rnnet-training.md
-  // step 3v): 1 was the best of 0.25-1 on 30 held-out rooms (refined sMSE 0.945x of 0), then
-  // scored once on 35 others: 0.979x, bedroom 0.0202 -> 0.0199, classroom 0.0086 -> 0.0088.
+  // steps 3v-3w): 1 was the best of 0.25-1.25 on 30 held-out rooms (refined sMSE 0.938x of 0),
+  // then scored once on 35 others: 0.984x, bedroom 0.0202 -> 0.0198, classroom 0.0086 -> 0.0090.
   double netDetail = 1.0;
   // The refinement's starting reflectance with a model: RN-Net's, or image / shading (as without
   // a model), or their per-pixel geometric mean.

@@ -187,6 +187,46 @@ TEST(ReplayCamera, PlaysEveryFrameAsFastAsPossible) {
   EXPECT_TRUE(camera.finished());
 }
 
+// Bracketing replays through manual exposures: 4x the recorded exposure brightens the frame
+// (more in the shadows than where it clips), 1/4 darkens it, the recorded one leaves it as it
+// was, and a camera that ignores the control sends the recorded picture whatever is set.
+TEST(ReplayCamera, ManualExposureChangesThePictureByItsRatio) {
+  TempDir dir;
+  SyntheticSessionOptions options;
+  options.frames = 4;
+  cv::Mat top;
+  auto recording = makeSession(dir, options, &top);
+  const int recorded = recording->camera("top")->controls.exposureTime100us.value_or(0);
+  ASSERT_GT(recorded, 0);
+  ASSERT_FALSE(recording->camera("top")->controls.autoExposure.value_or(true));
+  auto meanAt = [&](int exposure, bool ignores) {
+    FakeClock clock;
+    ReplayFaults faults;
+    faults.ignoresExposure = ignores;
+    ReplayCamera camera(recording, "top", ReplayTiming::AsFastAsPossible, faults, clock);
+    EXPECT_EQ(camera.open(), 0);
+    EXPECT_EQ(camera.configure(camera.modes()[0]), 0);
+    EXPECT_EQ(camera.start(), 0);
+    CameraControls controls;
+    controls.autoExposure = false;
+    controls.exposureTime100us = exposure;
+    EXPECT_EQ(camera.setControls(controls), 0);
+    Frame frame;
+    EXPECT_EQ(camera.nextFrame(frame, 100), 0);
+    // The bytes a capture stores say the same as the decoded image.
+    EXPECT_TRUE(sameImage(decodeImageBytes(frame.encoded), frame.image));
+    return std::make_pair(cv::mean(frame.image)[0], sameImage(frame.image, top));
+  };
+  const double original = cv::mean(top)[0];
+  EXPECT_TRUE(meanAt(recorded, false).second);
+  const auto [brighter, brighterSame] = meanAt(4 * recorded, false);
+  const auto [darker, darkerSame] = meanAt(recorded / 4, false);
+  EXPECT_FALSE(brighterSame);
+  EXPECT_GT(brighter, original + 20) << brighter << " vs " << original;
+  EXPECT_LT(darker, original - 20) << darker << " vs " << original;
+  EXPECT_TRUE(meanAt(4 * recorded, true).second);
+}
+
 TEST(ReplayCamera, OriginalTimingReleasesFramesAtTheirRecordedOffsets) {
   TempDir dir;
   SyntheticSessionOptions options;

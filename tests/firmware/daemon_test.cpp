@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
 #include <utility>
@@ -15,6 +16,7 @@
 #include "firmware/rigd/daemon.h"
 #include "firmware/rigd/replay_rig.h"
 #include "firmware/storage/capture_store.h"
+#include "pipeline/process/process.h"
 #include "tests/firmware/rigd_fixture.h"
 
 namespace {
@@ -336,7 +338,52 @@ TEST(Rigd, BracketingStoresEveryExposureAndMergesHdr) {
   EXPECT_EQ(capture["exposures"][1]["exposure_time_100us"], 100);
   EXPECT_EQ(capture["exposures"][2]["exposure_time_100us"], 400);
   EXPECT_TRUE(std::filesystem::exists(captures[0].dir + "/raw/top_e2.png"));
-  EXPECT_TRUE(captures[0].manifest["processing"].contains("hdr"));
+  EXPECT_NE(captures[0].manifest["processing"]["hdr"].get<std::string>().find("debevec merge"),
+            std::string::npos);
+  EXPECT_FALSE(captures[0].manifest["processing"].contains("error"));
+  // The result records the settings that change its numbers, as `rig process`'s does.
+  std::ifstream resultManifest(captures[0].dir + "/result/manifest.json");
+  ASSERT_TRUE(resultManifest.good()) << captures[0].manifest["processing"].dump();
+  const nlohmann::json parameters = nlohmann::json::parse(resultManifest)["parameters"];
+  const rig::process::ProcessOptions defaults;
+  EXPECT_EQ(parameters["net"]["detail"].get<double>(), defaults.netDetail);
+  EXPECT_EQ(parameters["net"]["height"].get<int>(), defaults.netHeight);
+  EXPECT_EQ(parameters["refine"]["pull"].get<double>(), defaults.refine.pull);
+  EXPECT_EQ(parameters["refine"]["unexplained_on"].get<std::string>(), "floors");
+  EXPECT_EQ(parameters["matcher"].get<std::string>(), "sgm");
+  EXPECT_EQ(parameters["map_height"].get<int>(), config.processHeight);
+  EXPECT_TRUE(parameters.contains("hdr"));
+  EXPECT_TRUE(rig::storage::verifyCapture(captures[0].dir).ok());
+}
+
+// A camera that ignores the exposure control sends one picture three times: nothing to merge,
+// so the capture is processed from its locked exposure and says why.
+TEST(Rigd, BracketingOnACameraThatIgnoresExposureFallsBackToOneFrame) {
+  TempDir dir("bracket_ignored");
+  RecordingSpec spec;
+  spec.frames = 60;
+  spec.pressesAtMs = {700};
+  rig::testing::writeRecording(dir / "rec", spec);
+  auto config = rig::testing::testConfig(dir.path());
+  config.bracketing.exposures = 3;
+  config.bracketing.stops = 2;
+  ReplayRigOptions ro;
+  ro.speed = 2;
+  ro.topFaults.ignoresExposure = true;
+  ro.bottomFaults.ignoresExposure = true;
+  ReplayRig rig(dir / "rec", ro);
+  LogCapture log;
+  Daemon* d = nullptr;
+  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
+  const auto captures = storedCaptures(config.storage);
+  ASSERT_EQ(captures.size(), 1u);
+  const auto& processing = captures[0].manifest["processing"];
+  EXPECT_FALSE(processing.contains("error")) << processing.dump();
+  ASSERT_TRUE(processing.contains("hdr"));
+  EXPECT_NE(processing["hdr"].get<std::string>().find("not merged"), std::string::npos)
+      << processing["hdr"];
+  EXPECT_TRUE(std::filesystem::exists(captures[0].dir + "/result/reflectance_refined.exr"));
+  EXPECT_TRUE(std::filesystem::exists(captures[0].dir + "/raw/top_e2.png"));
   EXPECT_TRUE(rig::storage::verifyCapture(captures[0].dir).ok());
 }
 

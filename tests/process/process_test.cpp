@@ -1,5 +1,6 @@
 // Tests of the whole pipeline on a rendered room: every output present, finite and plausible.
 #include "pipeline/process/process.h"
+#include "pipeline/process/process_parameters.h"
 
 #include <gtest/gtest.h>
 
@@ -83,6 +84,38 @@ TEST(AutomaticProbes, HalfwayToTheSurfaceOnTheHorizon) {
   }
   // No room at all: no probes.
   EXPECT_TRUE(automaticProbes(cv::Mat(64, 128, CV_32F, cv::Scalar(0.5f))).empty());
+}
+
+// The manifest's record follows every setting that changes the numbers, not the defaults.
+TEST(ProcessParameters, RecordWhatTheRunUsed) {
+  ProcessOptions options;
+  const nlohmann::json defaults = processParameters(options, 512);
+  EXPECT_EQ(defaults["matcher"], "sgm");
+  EXPECT_EQ(defaults["map_height"], 512);
+  EXPECT_EQ(defaults["coarse"], "net");
+  EXPECT_EQ(defaults["net"]["base"], "depth");
+  EXPECT_EQ(defaults["refine"]["unexplained_on"], "floors");
+  options.depth.matcher = depth::Matcher::Sgbm;
+  options.mapHeight = 128;
+  options.manhattanNormals = false;
+  options.coarse = ProcessOptions::CoarseReflectance::Blend;
+  options.netBase = ProcessOptions::NetBase::ManhattanNet;
+  options.netHeight = 0;
+  options.netMirror = false;
+  options.netDetail = 0.5;
+  options.refine.pull = 3.f;
+  options.unexplainedWhere = ProcessOptions::UnexplainedWhere::Everywhere;
+  const nlohmann::json changed = processParameters(options, 512);
+  EXPECT_EQ(changed["matcher"], "sgbm");
+  EXPECT_EQ(changed["map_height"], 128);
+  EXPECT_EQ(changed["manhattan"], false);
+  EXPECT_EQ(changed["coarse"], "blend");
+  EXPECT_EQ(changed["net"]["base"], "manhattan-net");
+  EXPECT_EQ(changed["net"]["height"], 0);
+  EXPECT_EQ(changed["net"]["mirror"], false);
+  EXPECT_EQ(changed["net"]["detail"], 0.5);
+  EXPECT_EQ(changed["refine"]["pull"], 3.0);
+  EXPECT_EQ(changed["refine"]["unexplained_on"], "all");
 }
 
 }  // namespace

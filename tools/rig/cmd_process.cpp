@@ -12,6 +12,7 @@
 #include "pipeline/core/image_io.h"
 #include "pipeline/core/normal_codec.h"
 #include "pipeline/process/process.h"
+#include "pipeline/process/process_parameters.h"
 #include "pipeline/process/result_writer.h"
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/shipped_model.h"
@@ -297,6 +298,8 @@ int runProcess(int argc, char** argv) {
                      {"sha256", rig::sha256OfFile(options.text("hdr"))}};
   }
   if (model) inputs["model"] = {{"path", modelPath}, {"sha256", rig::sha256OfFile(modelPath)}};
+  nlohmann::json parameters = rig::process::processParameters(settings, capture.top.rows);
+  parameters["baseline_m"] = capture.baseline;
   write.manifest = {
       {"format", "rig-process-result"},
       {"format_version", 1},
@@ -304,23 +307,7 @@ int runProcess(int argc, char** argv) {
       {"created_utc", utcNow()},
       {"size", {{"width", capture.top.cols}, {"height", capture.top.rows}}},
       {"inputs", inputs},
-      {"parameters",
-       {{"baseline_m", capture.baseline},
-        {"matcher", matcher},
-        {"threads", settings.threads},
-        {"sphere_radius_m", settings.sphereRadius},
-        {"map_height", settings.mapHeight > 0 ? settings.mapHeight : capture.top.rows},
-        {"net",
-         {{"height", settings.netHeight},
-          {"mirror", settings.netMirror},
-          {"detail", settings.netDetail}}},
-        {"refine",
-         {{"lambda_reflectance", settings.refine.lambdaReflectance},
-          {"lambda_shading", settings.refine.lambdaShading},
-          {"pull", settings.refine.pull},
-          {"unexplained_clip", settings.refine.unexplainedClip},
-          {"unexplained_on", unexplainedOn},
-          {"outer_iterations", settings.refine.outerIterations}}}}},
+      {"parameters", parameters},
   };
   if (!quiet) std::cerr << "rig process: writing " << options.text("out") << "\n";
   const nlohmann::json manifest =

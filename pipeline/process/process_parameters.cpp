@@ -1,0 +1,60 @@
+// The manifest's record of a run's settings (see process_parameters.h).
+#include "pipeline/process/process_parameters.h"
+
+namespace rig::process {
+
+namespace {
+
+const char* matcherName(depth::Matcher matcher) {
+  return matcher == depth::Matcher::Sgbm ? "sgbm" : "sgm";
+}
+
+const char* coarseName(ProcessOptions::CoarseReflectance coarse) {
+  switch (coarse) {
+    case ProcessOptions::CoarseReflectance::Shading:
+      return "shading";
+    case ProcessOptions::CoarseReflectance::Blend:
+      return "blend";
+    case ProcessOptions::CoarseReflectance::Net:
+      break;
+  }
+  return "net";
+}
+
+const char* netBaseName(ProcessOptions::NetBase base) {
+  switch (base) {
+    case ProcessOptions::NetBase::ManhattanDepth:
+      return "manhattan-depth";
+    case ProcessOptions::NetBase::ManhattanNet:
+      return "manhattan-net";
+    case ProcessOptions::NetBase::Depth:
+      break;
+  }
+  return "depth";
+}
+
+}  // namespace
+
+nlohmann::json processParameters(const ProcessOptions& options, int imageRows) {
+  const bool floorsOnly = options.unexplainedWhere == ProcessOptions::UnexplainedWhere::Floors;
+  return {{"matcher", matcherName(options.depth.matcher)},
+          {"threads", options.threads},
+          {"sphere_radius_m", options.sphereRadius},
+          {"map_height", options.mapHeight > 0 ? options.mapHeight : imageRows},
+          {"manhattan", options.manhattanNormals},
+          {"coarse", coarseName(options.coarse)},
+          {"net",
+           {{"base", netBaseName(options.netBase)},
+            {"height", options.netHeight},
+            {"mirror", options.netMirror},
+            {"detail", options.netDetail}}},
+          {"refine",
+           {{"lambda_reflectance", options.refine.lambdaReflectance},
+            {"lambda_shading", options.refine.lambdaShading},
+            {"pull", options.refine.pull},
+            {"unexplained_clip", options.refine.unexplainedClip},
+            {"unexplained_on", floorsOnly ? "floors" : "all"},
+            {"outer_iterations", options.refine.outerIterations}}}};
+}
+
+}  // namespace rig::process
