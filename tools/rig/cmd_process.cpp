@@ -201,7 +201,7 @@ int runProcess(int argc, char** argv) {
   settings.netMirror = netMirror == "on";
   const double netDetail = options.number("net-detail");
   if (!(netDetail >= 0.0 && netDetail <= 2.0))
-    throw rig::cli::UsageError("--net-detail must be between 0 and 2");
+    throw rig::cli::UsageError("--net-detail must be 0..2");
   settings.netDetail = netDetail;
   settings.netHeight = static_cast<int>(options.integer("net-height"));
   if (settings.netHeight < 0 || settings.netHeight > 8192) {
