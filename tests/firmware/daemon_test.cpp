@@ -315,8 +315,10 @@ TEST(Rigd, RigctlStatusCaptureListLast) {
   EXPECT_FALSE(std::filesystem::exists(socket));
 }
 
-TEST(Rigd, BracketingStoresEveryExposureAndMergesHdr) {
-  TempDir dir("bracket");
+// One press replayed with 3 exposures 2 stops apart (25 / 100 / 400 x 100 us); returns the
+// stored captures and the configuration used.
+std::pair<std::vector<rig::storage::CaptureInfo>, rig::daemon::DaemonConfig> replayBracketed(
+    const TempDir& dir, bool camerasIgnoreExposure) {
   RecordingSpec spec;
   spec.frames = 60;
   spec.pressesAtMs = {700};
@@ -326,11 +328,18 @@ TEST(Rigd, BracketingStoresEveryExposureAndMergesHdr) {
   config.bracketing.stops = 2;
   ReplayRigOptions ro;
   ro.speed = 2;
+  ro.topFaults.ignoresExposure = camerasIgnoreExposure;
+  ro.bottomFaults.ignoresExposure = camerasIgnoreExposure;
   ReplayRig rig(dir / "rec", ro);
   LogCapture log;
   Daemon* d = nullptr;
-  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
-  const auto captures = storedCaptures(config.storage);
+  EXPECT_EQ(replay(config, rig, d), 0) << d->startError();
+  return {storedCaptures(config.storage), config};
+}
+
+TEST(Rigd, BracketingStoresEveryExposureAndMergesHdr) {
+  TempDir dir("bracket");
+  const auto [captures, config] = replayBracketed(dir, false);
   ASSERT_EQ(captures.size(), 1u);
   const auto& capture = captures[0].manifest["capture"];
   ASSERT_EQ(capture["exposures"].size(), 3u);
@@ -360,22 +369,7 @@ TEST(Rigd, BracketingStoresEveryExposureAndMergesHdr) {
 // so the capture is processed from its locked exposure and says why.
 TEST(Rigd, BracketingOnACameraThatIgnoresExposureFallsBackToOneFrame) {
   TempDir dir("bracket_ignored");
-  RecordingSpec spec;
-  spec.frames = 60;
-  spec.pressesAtMs = {700};
-  rig::testing::writeRecording(dir / "rec", spec);
-  auto config = rig::testing::testConfig(dir.path());
-  config.bracketing.exposures = 3;
-  config.bracketing.stops = 2;
-  ReplayRigOptions ro;
-  ro.speed = 2;
-  ro.topFaults.ignoresExposure = true;
-  ro.bottomFaults.ignoresExposure = true;
-  ReplayRig rig(dir / "rec", ro);
-  LogCapture log;
-  Daemon* d = nullptr;
-  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
-  const auto captures = storedCaptures(config.storage);
+  const auto [captures, config] = replayBracketed(dir, true);
   ASSERT_EQ(captures.size(), 1u);
   const auto& processing = captures[0].manifest["processing"];
   EXPECT_FALSE(processing.contains("error")) << processing.dump();
