@@ -6,6 +6,7 @@ add_library(rig_depth
   depth_preview.cpp
   sgbm_baseline.cpp
   sgm.cpp
+  speckles.cpp
   subpixel.cpp
 )
 target_link_libraries(rig_depth PUBLIC rig_core opencv_calib3d opencv_imgproc)

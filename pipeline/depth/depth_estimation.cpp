@@ -13,6 +13,7 @@
 #include "pipeline/core/stereo_geometry.h"
 #include "pipeline/depth/depth_fill.h"
 #include "pipeline/depth/sgbm_baseline.h"
+#include "pipeline/depth/speckles.h"
 #include "pipeline/depth/subpixel.h"
 
 namespace rig::depth {
@@ -68,15 +69,6 @@ cv::Mat blurWrapped(const cv::Mat& image, double sigma) {
   cv::copyMakeBorder(wide, padded, 0, 0, pad, pad, cv::BORDER_WRAP);
   cv::GaussianBlur(padded, blurred, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
   return blurred(cv::Rect(pad, 0, image.cols, image.rows)).clone();
-}
-
-// Removes small islands of disparity unlike their surroundings (mismatches that passed the
-// checks): connected regions under `maxArea` pixels differing by > 1 row from the rest.
-void removeSpeckles(cv::Mat& disparity, int maxArea) {
-  cv::Mat fixedPoint;
-  disparity.convertTo(fixedPoint, CV_16S, 16.0);
-  cv::filterSpeckles(fixedPoint, -16, maxArea, 16);
-  disparity.setTo(-1.f, fixedPoint < 0);
 }
 
 // Census SGM, sub-pixel refinement and speckle removal; disparity in rows (-1 = rejected) and

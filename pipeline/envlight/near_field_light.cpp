@@ -371,6 +371,7 @@ cv::Mat NearFieldLight::illuminationMap(const Eigen::Vector3d& at, cv::Size size
 void NearFieldLight::illuminationMap(const Eigen::Vector3d& at, cv::Size size, cv::Mat& map,
                                      const MapOptions& options) const {
   const std::vector<uint64_t>& shown = shownLights(at, size, options);
+  if (!map.isContinuous()) map.release();  // the texels are written as one run
   map.create(size, CV_32FC3);
   auto* out = map.ptr<cv::Vec3f>();
   for (size_t t = 0; t < shown.size(); ++t) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -451,6 +452,15 @@ RefineResult refineIntrinsics(const cv::Mat& image, const cv::Mat& reflectance0,
   cv::Mat clean;
   cv::patchNaNs(clean = image.clone(), 0.0);
   clean = cv::max(clean, 0.0);
+  // +inf (an HDR merge can give it where every exposure clipped) becomes the brightest finite
+  // value: still far above the rest, so the bright clip leaves it out, and no 0 x inf = NaN.
+  const cv::Mat infinite = clean.reshape(1) == std::numeric_limits<float>::infinity();
+  if (cv::countNonZero(infinite) > 0) {
+    cv::Mat flat = clean.reshape(1);
+    double brightest = 0;
+    cv::minMaxLoc(flat, nullptr, &brightest, nullptr, nullptr, ~infinite);
+    flat.setTo(brightest, infinite);
+  }
   // Light sources and highlights (far above the typical pixel) are no reflectance times
   // shading: they leave the data term, and the normalisation ignores them.
   std::vector<float> brightness(g.size());

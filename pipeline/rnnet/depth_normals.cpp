@@ -20,7 +20,10 @@ Tensor makeNetworkInput(const cv::Mat& rgb, const cv::Mat& depth, int channels,
       (baseNormals.type() != CV_32FC3 || baseNormals.size() != rgb.size())) {
     throw Error("rnnet: base normals must be CV_32FC3 of the image's size");
   }
-  const cv::Mat normals = baseNormals.empty() ? normalsFromDepth(depth) : baseNormals;
+  // Read as one packed run below: a region of a larger image is copied first.
+  const cv::Mat normals = baseNormals.empty()          ? normalsFromDepth(depth)
+                          : baseNormals.isContinuous() ? baseNormals
+                                                       : baseNormals.clone();
   Tensor t = Tensor::makeFloat(rgb.rows, rgb.cols, 7);
   const size_t pixels = static_cast<size_t>(rgb.rows) * rgb.cols;
   const auto* n = reinterpret_cast<const float*>(normals.data);

@@ -2,6 +2,7 @@
 #include "pipeline/rnnet/model.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <nlohmann/json.hpp>
@@ -142,7 +143,7 @@ Tensor makeInputTensor(const cv::Mat& rgb, const cv::Mat& depth) {
       o[4 * x] = c[x][0];
       o[4 * x + 1] = c[x][1];
       o[4 * x + 2] = c[x][2];
-      o[4 * x + 3] = d[x];
+      o[4 * x + 3] = std::isfinite(d[x]) ? d[x] : 0.f;  // NaN / inf depth: a hole, as 0
     }
   }
   return t;

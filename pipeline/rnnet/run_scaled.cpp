@@ -2,6 +2,7 @@
 #include "pipeline/rnnet/run_scaled.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
@@ -13,10 +14,12 @@ namespace rig::rnnet {
 cv::Mat reduceDepth(const cv::Mat& depth, const cv::Size& size) {
   // Holes (0) must not pull the mean towards the camera: average only valid samples and keep a
   // hole where less than half of the footprint was valid.
-  const cv::Mat valid = depth > 0.f;
-  cv::Mat validF, sum, weight;
+  // NaN and inf are holes too (NaN fails > 0 but survives a product with 0; inf passes it).
+  const cv::Mat valid = (depth > 0.f) & (depth < std::numeric_limits<float>::infinity());
+  cv::Mat validF, sum, weight, clean = depth.clone();
+  clean.setTo(0.f, ~valid);
   valid.convertTo(validF, CV_32F, 1.0 / 255.0);
-  cv::resize(depth.mul(validF), sum, size, 0, 0, cv::INTER_AREA);
+  cv::resize(clean, sum, size, 0, 0, cv::INTER_AREA);
   cv::resize(validF, weight, size, 0, 0, cv::INTER_AREA);
   cv::Mat reduced;
   cv::divide(sum, weight, reduced);

@@ -2,6 +2,7 @@
 #include "pipeline/refine/refine.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -174,6 +175,19 @@ TEST(Refine, SameResultForAnyThreadCount) {
   const RefineResult b = refineIntrinsics(toy.image, r0, toy.shading, two);
   EXPECT_EQ(cv::norm(a.reflectance, b.reflectance, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(a.shading, b.shading, cv::NORM_INF), 0.0);
+}
+
+// An HDR image can hold +inf where every exposure clipped: that pixel is a light, left out of
+// the data term, not a reason to refuse the whole image (0 x inf made the scale NaN).
+TEST(Refine, AnInfinitePixelIsTreatedAsALight) {
+  Toy toy;
+  cv::Mat image = toy.image.clone();
+  image.at<cv::Vec3f>(5, 5) = cv::Vec3f(std::numeric_limits<float>::infinity(), 1.f, 1.f);
+  image.at<cv::Vec3f>(6, 6)[1] = std::numeric_limits<float>::quiet_NaN();
+  const RefineResult result = refineIntrinsics(image, toy.reflectance, toy.shading);
+  EXPECT_TRUE(cv::checkRange(result.reflectance));
+  EXPECT_TRUE(std::isfinite(result.scale));
+  EXPECT_LT(smse(result.reflectance, toy.reflectance), 1e-3);
 }
 
 TEST(Refine, BadInputThrows) {

@@ -1,5 +1,8 @@
 // RN-Net at a reduced size: depth reduction keeps holes honest, outputs come back at full size.
 #include <gtest/gtest.h>
+
+#include <limits>
+
 #include <opencv2/core.hpp>
 
 #include "pipeline/core/error.h"
@@ -24,6 +27,19 @@ TEST(ReduceDepth, AveragesOnlyValidSamplesAndKeepsMostlyEmptyFootprintsAsHoles) 
   EXPECT_NEAR(reduced.at<float>(0, 1), (2.f + 2.f + 4.f) / 3.f, 1e-5f) << "not pulled to 0";
   EXPECT_EQ(reduced.at<float>(0, 2), 0.f);
   EXPECT_EQ(reduced.at<float>(0, 3), 0.f);
+}
+
+// NaN and inf (an EXR from elsewhere) are holes like 0, not values that poison their block.
+TEST(ReduceDepth, NonFiniteSamplesAreHoles) {
+  cv::Mat depth(2, 8, CV_32FC1, cv::Scalar(2.f));
+  depth.at<float>(0, 0) = std::numeric_limits<float>::quiet_NaN();
+  depth.at<float>(1, 3) = std::numeric_limits<float>::infinity();
+  depth(cv::Rect(4, 0, 2, 2)).setTo(std::numeric_limits<float>::quiet_NaN());
+  const cv::Mat reduced = reduceDepth(depth, cv::Size(4, 1));
+  EXPECT_FLOAT_EQ(reduced.at<float>(0, 0), 2.f);
+  EXPECT_FLOAT_EQ(reduced.at<float>(0, 1), 2.f);
+  EXPECT_EQ(reduced.at<float>(0, 2), 0.f);
+  EXPECT_FLOAT_EQ(reduced.at<float>(0, 3), 2.f);
 }
 
 TEST(EnlargeNormals, GivesUnitVectorsAtTheNewSize) {
