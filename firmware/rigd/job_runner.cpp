@@ -213,7 +213,23 @@ JobOutcome JobRunner::process(const std::string& name) {
                         {"format_version", 1},
                         {"software", {{"name", "rigd"}}},
                         {"parameters", processing}};
-      process::writeProcessResult(result, staging->resultDir(), write);
+      try {
+        process::writeProcessResult(result, staging->resultDir(), write);
+      } catch (const std::exception& error) {
+        // Writing into the store failed (ENOSPC, EIO, a file too large): the store's fault, not
+        // the capture's, so it must not be committed as "processing failed" and retired from
+        // the inbox; it stays there for the next start, like any other storage failure.
+        const std::string why = std::string("writing the results: ") + error.what();
+        try {
+          store_.with([](storage::CaptureStore& s) {
+            s.requireSpace(0);  // throws when less than the reserve is free
+            return 0;
+          });
+        } catch (const storage::StorageFullError& full) {
+          throw storage::StorageFullError(why + "; " + full.what(), ENOSPC);
+        }
+        throw storage::StorageError(why, 0);
+      }
       outcome.processed = true;
       processing["normal_source"] = result.normalSource;
     } catch (const storage::StorageError&) {

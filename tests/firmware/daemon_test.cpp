@@ -2,9 +2,11 @@
 // bracketing. Each test replays a small recording (64x128, no model) in a second or two.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/stat.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -264,6 +266,40 @@ TEST(Rigd, FullDiskIsAClearErrorAndLeavesNothingPartial) {
   EXPECT_TRUE(log.contains("error on storage-full"));
   EXPECT_TRUE(timelineHas(rig.led(), rig::daemon::ledPatternFor(State::Error)));
   EXPECT_EQ(entriesIn(config.storage + "/inbox"), 0u);
+  EXPECT_EQ(entriesIn(config.storage + "/captures"), 0u);
+}
+
+// The results cannot be written (here every file is capped at 48 KiB, so the raw pair still
+// goes into the store but the EXRs and points.ply do not): that is the store's failure, and the
+// capture must stay in the inbox for the next start rather than be committed as "processing
+// failed" and never processed again.
+TEST(Rigd, AResultThatCannotBeWrittenStaysInTheInbox) {
+  TempDir dir("result_write");
+  RecordingSpec spec;
+  spec.frames = 30;
+  spec.pressesAtMs = {700};
+  rig::testing::writeRecording(dir / "rec", spec);
+  const auto config = rig::testing::testConfig(dir.path());
+  rlimit original{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &original), 0);
+  std::signal(SIGXFSZ, SIG_IGN);  // a write past the cap fails with EFBIG instead of killing us
+  DaemonOptions options;
+  options.beforeJob = [](const std::string&) {
+    rlimit capped{48 * 1024, RLIM_INFINITY};
+    setrlimit(RLIMIT_FSIZE, &capped);
+  };
+  ReplayRigOptions ro;
+  ro.speed = 2;
+  ReplayRig rig(dir / "rec", ro);
+  LogCapture log;
+  Daemon* d = nullptr;
+  const int code = replay(config, rig, d, options);
+  setrlimit(RLIMIT_FSIZE, &original);
+  ASSERT_EQ(code, 0) << d->startError();
+  EXPECT_EQ(d->capturesCommitted(), 0);
+  EXPECT_TRUE(log.contains("storing failed: writing the results"));
+  EXPECT_TRUE(log.contains("kept in the inbox for the next start"));
+  EXPECT_EQ(entriesIn(config.storage + "/inbox"), 1u);
   EXPECT_EQ(entriesIn(config.storage + "/captures"), 0u);
 }
 
