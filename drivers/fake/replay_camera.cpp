@@ -61,6 +61,8 @@ int ReplayCamera::open() {
     if (clock_.nowNs() < unpluggedAtNs_ + faults_.replugAfterNs) return -ENODEV;
     unplugged_ = false;
     pushEvent(CameraEvent::Kind::Replugged);
+    // A replugged camera comes back with its power-on settings, not the ones set before.
+    if (const RecordedCamera* camera = recording_->camera(cameraId_)) controls_ = camera->controls;
   }
   const RecordedCamera* camera = recording_->camera(cameraId_);
   if (!camera) {

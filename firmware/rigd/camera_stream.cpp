@@ -123,10 +123,12 @@ void CameraStream::lost(const std::string& why) {
 
 void CameraStream::applyPending() {
   drivers::CameraControls controls;
+  bool keep = true;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!pending_) return;
     controls = *pending_;
+    keep = pendingKeep_;
     pending_.reset();
   }
   const int result = camera_.setControls(controls);
@@ -138,7 +140,14 @@ void CameraStream::applyPending() {
     applyDone_ = applyRequests_;
     appliedNs_ = lastFrameNs_ + 1;
     controls_ = readBack;
-    if (result == 0) locked_ = controls;
+    if (result == 0 && keep) {
+      // Field by field: a later change of the exposure alone keeps the locked white balance.
+      if (controls.autoExposure) locked_.autoExposure = controls.autoExposure;
+      if (controls.exposureTime100us) locked_.exposureTime100us = controls.exposureTime100us;
+      if (controls.gain) locked_.gain = controls.gain;
+      if (controls.autoWhiteBalance) locked_.autoWhiteBalance = controls.autoWhiteBalance;
+      if (controls.whiteBalanceKelvin) locked_.whiteBalanceKelvin = controls.whiteBalanceKelvin;
+    }
   }
   changed_.notify_all();
 }
@@ -218,17 +227,19 @@ bool CameraStream::waitFrames(int64_t afterNs, size_t count, int timeoutMs,
 }
 
 bool CameraStream::applyControls(const drivers::CameraControls& controls, int timeoutMs,
-                                 int64_t& appliedNs, std::string& error) {
+                                 int64_t& appliedNs, std::string& error, bool keep) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (!streaming_) {
     error = role_ + " camera is unplugged";
     return false;
   }
   pending_ = controls;
+  pendingKeep_ = keep;
   const uint64_t ticket = ++applyRequests_;
   const bool done = changed_.wait_for(lock, std::chrono::milliseconds(timeoutMs),
                                       [&] { return applyDone_ >= ticket || stopping_.load(); });
   if (!done || applyDone_ < ticket) {
+    pending_.reset();  // not taken by the reader yet: withdrawn; taken: it finishes either way
     error = role_ + " camera: controls not applied within " + std::to_string(timeoutMs) + " ms";
     return false;
   }

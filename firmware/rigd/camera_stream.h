@@ -55,8 +55,11 @@ class CameraStream {
                   std::string& error);
   // Applies `controls` between two frames; returns once done (false with `error` when the
   // camera refused them or timeoutMs passed) and sets appliedNs to the frame clock's time then.
+  // With `keep` the fields set join the locked controls re-applied after a replug; a bracketing
+  // step passes false, so a step that fails midway is not what the camera comes back with.
+  // On a timeout the request is withdrawn (not applied later behind the caller's back).
   bool applyControls(const drivers::CameraControls& controls, int timeoutMs, int64_t& appliedNs,
-                     std::string& error);
+                     std::string& error, bool keep = true);
 
   std::vector<FrameTimes> history() const;
   bool streaming() const { return streaming_.load(); }
@@ -91,6 +94,7 @@ class CameraStream {
   drivers::CameraControls controls_;  // read back
   drivers::CameraControls locked_;    // re-applied after a replug
   std::optional<drivers::CameraControls> pending_;
+  bool pendingKeep_ = true;
   uint64_t applyRequests_ = 0;
   uint64_t applyDone_ = 0;
   int applyResult_ = 0;

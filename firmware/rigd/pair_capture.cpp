@@ -132,6 +132,45 @@ drivers::CameraControls lockedControls(const DaemonConfig& config,
   return locked;
 }
 
+namespace {
+
+// Puts both cameras back on the locked exposure when bracketing ends, also when a step threw
+// (an unplug, a skew failure, a timeout): otherwise they would stay at that step's exposure and
+// the next capture would be centred there, drifting further at every failure.
+class ExposureRestorer {
+ public:
+  ExposureRestorer(CameraStream& top, CameraStream& bottom, int exposure, int timeoutMs)
+      : top_(top), bottom_(bottom), exposure_(exposure), timeoutMs_(timeoutMs) {}
+  ExposureRestorer(const ExposureRestorer&) = delete;
+  ExposureRestorer& operator=(const ExposureRestorer&) = delete;
+  ~ExposureRestorer() {
+    drivers::CameraControls restore;
+    restore.autoExposure = false;
+    restore.exposureTime100us = exposure_;
+    for (CameraStream* stream : {&top_, &bottom_}) {  // each, also when the other fails
+      int64_t ignored = 0;
+      std::string error;
+      try {
+        if (!stream->applyControls(restore, timeoutMs_, ignored, error)) {
+          logTo("capture", drivers::LogLevel::Warning,
+                "bracketing: cannot restore the locked exposure: " + error);
+        }
+      } catch (const std::exception& e) {
+        logTo("capture", drivers::LogLevel::Warning,
+              std::string("bracketing: cannot restore the locked exposure: ") + e.what());
+      }
+    }
+  }
+
+ private:
+  CameraStream& top_;
+  CameraStream& bottom_;
+  int exposure_;
+  int timeoutMs_;
+};
+
+}  // namespace
+
 CapturedPair capturePair(CameraStream& top, CameraStream& bottom, int64_t requestNs,
                          const PairSettings& settings) {
   CapturedPair captured;
@@ -147,6 +186,7 @@ CapturedPair capturePair(CameraStream& top, CameraStream& bottom, int64_t reques
   const drivers::CameraControls base = top.controls();
   const int centre = base.exposureTime100us.value_or(settings.baseExposure100us);
   const int n = settings.bracketing.exposures;
+  const ExposureRestorer restorer(top, bottom, centre, settings.frameTimeoutMs);
   meta["exposures"] = nlohmann::json::array();
   double worstSkew = 0;
   for (int i = 0; i < n; ++i) {
@@ -157,8 +197,8 @@ CapturedPair capturePair(CameraStream& top, CameraStream& bottom, int64_t reques
     step.exposureTime100us = exposure;
     int64_t topApplied = 0, bottomApplied = 0;
     std::string error;
-    if (!top.applyControls(step, settings.frameTimeoutMs, topApplied, error) ||
-        !bottom.applyControls(step, settings.frameTimeoutMs, bottomApplied, error)) {
+    if (!top.applyControls(step, settings.frameTimeoutMs, topApplied, error, false) ||
+        !bottom.applyControls(step, settings.frameTimeoutMs, bottomApplied, error, false)) {
       throw rig::Error("bracketing: " + error);
     }
     const int64_t from = std::max({requestNs, topApplied, bottomApplied});
@@ -175,15 +215,6 @@ CapturedPair capturePair(CameraStream& top, CameraStream& bottom, int64_t reques
     if (i == n / 2) keepAsReference(pair, top, bottom, captured);
   }
   meta["worst_skew_ms"] = worstSkew;
-  drivers::CameraControls restore;
-  restore.exposureTime100us = centre;
-  int64_t ignored = 0;
-  std::string error;
-  if (!top.applyControls(restore, settings.frameTimeoutMs, ignored, error) ||
-      !bottom.applyControls(restore, settings.frameTimeoutMs, ignored, error)) {
-    logTo("capture", drivers::LogLevel::Warning,
-          "bracketing: cannot restore the locked exposure: " + error);
-  }
   return captured;
 }
 

@@ -401,6 +401,37 @@ TEST(Rigd, BracketingStoresEveryExposureAndMergesHdr) {
   EXPECT_TRUE(rig::storage::verifyCapture(captures[0].dir).ok());
 }
 
+// A bracketed capture that fails midway (the top camera unplugs during a step) must not leave
+// the cameras at that step's exposure: the next capture is centred on the locked one again.
+TEST(Rigd, AFailedBracketDoesNotShiftTheNextCapturesExposures) {
+  TempDir dir("bracket_drift");
+  RecordingSpec spec;
+  spec.frames = 90;
+  rig::testing::writeRecording(dir / "rec", spec);
+  auto config = rig::testing::testConfig(dir.path());
+  config.bracketing.exposures = 3;
+  config.bracketing.stops = 2;
+  ReplayRigOptions ro;
+  const int64_t start = 5000000000;
+  rig::drivers::ButtonScript script;
+  script.press(start + 700000000, 100000000).press(start + 3000000000LL, 100000000);
+  ro.script = script;
+  ro.topFaults.unplugAtSequence = 13;
+  ro.topFaults.replugAfterNs = 600000000;
+  ReplayRig rig(dir / "rec", ro);
+  LogCapture log;
+  Daemon* d = nullptr;
+  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
+  EXPECT_EQ(d->capturesFailed(), 1);
+  const auto captures = storedCaptures(config.storage);
+  ASSERT_EQ(captures.size(), 1u);
+  const auto& exposures = captures[0].manifest["capture"]["exposures"];
+  ASSERT_EQ(exposures.size(), 3u);
+  EXPECT_EQ(exposures[0]["exposure_time_100us"], 25);
+  EXPECT_EQ(exposures[1]["exposure_time_100us"], 100) << "the centre drifted";
+  EXPECT_EQ(exposures[2]["exposure_time_100us"], 400);
+}
+
 // A camera that ignores the exposure control sends one picture three times: nothing to merge,
 // so the capture is processed from its locked exposure and says why.
 TEST(Rigd, BracketingOnACameraThatIgnoresExposureFallsBackToOneFrame) {
