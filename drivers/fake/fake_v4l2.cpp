@@ -479,6 +479,7 @@ int FakeV4l2System::ioctl(int fd, unsigned long request, void* argument) {
         return 0;
       }
       if (control->value < c->minimum || control->value > c->maximum) return -ERANGE;
+      if (d.config.rejectedControls.count(control->id)) return -EIO;
       // UVC refuses manual values while the automatic mode owns them.
       if (control->id == V4L2_CID_EXPOSURE_ABSOLUTE &&
           d.control(V4L2_CID_EXPOSURE_AUTO)->value != V4L2_EXPOSURE_MANUAL) {

@@ -37,6 +37,9 @@ struct FakeV4l2DeviceConfig {
   std::set<uint32_t> errorSequences;         // delivered with V4L2_BUF_FLAG_ERROR
   std::set<uint32_t> truncateSequences;      // delivered cut short (undecodable MJPEG)
   std::optional<uint32_t> unplugAtSequence;  // the device vanishes instead of this frame
+  // Controls whose writes the camera's firmware rejects: uvcvideo answers VIDIOC_S_CTRL with
+  // EIO (a UVC request error), the device staying plugged in.
+  std::set<uint32_t> rejectedControls;
   // Buffer timestamps jitter by up to +-jitterNs (at most 8 ms) around their nominal time.
   int64_t jitterNs = 0;
 };

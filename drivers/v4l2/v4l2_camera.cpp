@@ -69,7 +69,13 @@ void V4l2Camera::pushEvent(CameraEvent::Kind kind, uint64_t count) {
 
 int V4l2Camera::xioctl(unsigned long request, void* argument, const char* what) {
   const int result = system_.ioctl(fd_, request, argument);
-  if (result == -ENODEV || result == -EIO) return deviceLost(result, what);
+  // uvcvideo also answers EIO when the camera's firmware rejects a control request (a UVC
+  // request error; before Linux 5.9 any failed control query): the device is still there, so
+  // only ENODEV, or EIO on the streaming calls, means it is gone.
+  const bool controlRequest = request == VIDIOC_S_CTRL || request == VIDIOC_G_CTRL ||
+                              request == VIDIOC_QUERYCTRL || request == VIDIOC_S_EXT_CTRLS ||
+                              request == VIDIOC_G_EXT_CTRLS;
+  if (result == -ENODEV || (result == -EIO && !controlRequest)) return deviceLost(result, what);
   return result;
 }
 

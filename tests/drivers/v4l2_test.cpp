@@ -160,6 +160,27 @@ TEST_F(V4l2CameraTest, ManualExposureAndGainChangeThePictureAndReadBack) {
   EXPECT_NE(log.messages.back().find("gain"), std::string::npos) << log.messages.back();
 }
 
+// A control the firmware rejects (uvcvideo: EIO) is an error of that call, not an unplug: the
+// stream goes on and no Unplugged event is raised.
+TEST_F(V4l2CameraTest, ARejectedControlIsAnErrorNotAnUnplug) {
+  FakeV4l2DeviceConfig c = config();
+  c.rejectedControls = {V4L2_CID_WHITE_BALANCE_TEMPERATURE};
+  addDevice(c);
+  V4l2Camera camera(kNode, system, clock);
+  startMode(camera, FrameEncoding::Mjpeg, 30);
+  Frame frame;
+  ASSERT_EQ(camera.nextFrame(frame, 200), 0);
+  CameraControls controls;
+  controls.autoWhiteBalance = false;
+  controls.whiteBalanceKelvin = 5000;
+  EXPECT_EQ(camera.setControls(controls), -EIO);
+  EXPECT_EQ(camera.nextFrame(frame, 200), 0) << "the camera is still streaming";
+  CameraEvent event;
+  while (camera.pollEvent(event)) EXPECT_NE(event.kind, CameraEvent::Kind::Unplugged);
+  CameraControls readBack;
+  EXPECT_EQ(camera.getControls(readBack), 0);
+}
+
 TEST_F(V4l2CameraTest, FramesDroppedWhileTheApplicationIsSlowAreReported) {
   addDevice();
   V4l2Camera camera(kNode, system, clock);
