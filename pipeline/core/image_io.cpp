@@ -8,7 +8,9 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -121,8 +123,24 @@ void writePng(const std::string& path, const cv::Mat& image) {
   });
 }
 
+namespace {
+
+// The first bytes of a PNG or a JPEG (the camera's own stills). cv::imread decodes far more
+// (EXR, TIFF, PPM, ...), and an EXR read this way is silently tone-mapped into garbage 8-bit.
+bool isPngOrJpeg(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[8] = {};
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (in.gcount() == 8 && std::equal(head, head + 8, png)) return true;
+  return in.gcount() >= 3 && head[0] == 0xff && head[1] == 0xd8 && head[2] == 0xff;
+}
+
+}  // namespace
+
 cv::Mat readPng(const std::string& path, bool grey) {
   requireReadableFile(path);
+  if (!isPngOrJpeg(path)) throw Error(path + ": not a PNG or JPEG image");
   cv::Mat raw = cv::imread(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
   if (raw.empty()) throw Error(path + ": not a readable image file");
   if (grey) return raw;

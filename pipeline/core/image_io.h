@@ -23,7 +23,8 @@ cv::Mat readExr(const std::string& path);
 
 // 8-bit PNG, 1 or 3 (RGB) or 4 (RGBA, alpha dropped on read) channels.
 void writePng(const std::string& path, const cv::Mat& image);
-// Returns CV_8UC3 RGB (grey and RGBA files are converted) or CV_8UC1 if `grey`.
+// Returns CV_8UC3 RGB (grey and RGBA files are converted) or CV_8UC1 if `grey`. Reads PNG and
+// JPEG (the camera's own stills) only; anything else (an EXR, a TIFF) throws rig::Error naming it.
 cv::Mat readPng(const std::string& path, bool grey = false);
 
 // Reads an image as linear float RGB: EXR as is, 8-bit files sRGB-decoded.

@@ -2,6 +2,7 @@
 #include "pipeline/core/image_io.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <cstring>
 #include <filesystem>
@@ -78,6 +79,25 @@ TEST_F(ImageIo, PngRoundTripIsExactAndRgb) {
   const cv::Mat back = readPng(path("a.png"));
   EXPECT_TRUE(bitEqual(image, back));
   EXPECT_EQ(back.at<cv::Vec3b>(0, 0), cv::Vec3b(255, 0, 0));
+}
+
+// An EXR (or any other format OpenCV happens to decode) passed where a PNG is expected is
+// refused by name, not tone-mapped into a garbage 8-bit picture; JPEG stills are read.
+TEST_F(ImageIo, EightBitReadsTakePngAndJpegOnly) {
+  cv::Mat linear(8, 16, CV_32FC3, cv::Scalar(0.2, 0.4, 0.8));
+  writeExr(path("a.exr"), linear);
+  try {
+    readPng(path("a.exr"));
+    FAIL() << "an EXR was read as an 8-bit image";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("a.exr: not a PNG or JPEG"), std::string::npos)
+        << e.what();
+  }
+  cv::Mat bgr(8, 16, CV_8UC3, cv::Scalar(30, 60, 90));
+  ASSERT_TRUE(cv::imwrite(path("a.jpg"), bgr));
+  const cv::Mat jpeg = readPng(path("a.jpg"));
+  ASSERT_EQ(jpeg.size(), bgr.size());
+  EXPECT_NEAR(jpeg.at<cv::Vec3b>(4, 8)[0], 90, 3);  // RGB order
 }
 
 TEST_F(ImageIo, MissingAndCorruptFilesNameTheFile) {
