@@ -80,6 +80,18 @@ TEST_F(LightCli, LightRejectsBadInputWithOneLine) {
   }
 }
 
+// The map and its preview are written together: when the preview cannot be written (a folder
+// is in its way) there is no new map either, and no temporary file left.
+TEST_F(LightCli, LightWritesBothFilesOrNeither) {
+  fs::create_directories(path("map.png"));
+  const RigRun run =
+      runRig("light " + inputs() + " --at 0.3,-0.2,0.5 --size 16x32 --out " + path("map.exr"));
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "map.png")) << run.output;
+  EXPECT_FALSE(fs::exists(path("map.exr")));
+  EXPECT_FALSE(fs::exists(path("map.partial.exr")));
+  EXPECT_FALSE(fs::exists(path("map.partial.png")));
+}
+
 TEST_F(LightCli, InsertDrawsSpheresIntoTheTopImage) {
   const RigRun run = runRig("insert " + inputs() + " --at 0.2,0.1,1.0 --radius 0.3 --out " +
                             path("composite.png"));

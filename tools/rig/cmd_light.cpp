@@ -1,5 +1,7 @@
 // `rig light`: the illumination map at a 3D point from a top image and its depth.
+#include <filesystem>
 #include <iostream>
+#include <string>
 
 #include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
@@ -14,6 +16,12 @@ namespace {
 // Nearer than this to the camera the map is the top image itself; asking for it is most likely
 // a forgotten --at, so it is refused rather than silently answered.
 constexpr double kMinDistanceFromCamera = 1e-3;
+
+void moveIntoPlace(const std::string& from, const std::string& to) {
+  std::error_code error;
+  std::filesystem::rename(from, to, error);
+  if (error) throw rig::Error(to + ": cannot write (" + error.message() + ")");
+}
 
 int runLight(int argc, char** argv) {
   rig::cli::Options options(
@@ -42,8 +50,22 @@ int runLight(int argc, char** argv) {
   mapOptions.splat = options.flagSet("splat");
   const cv::Mat map = light.illuminationMap(at, size, mapOptions);
   const std::string preview = rig::cli::withExtension(out, ".png");
-  rig::writeExr(out, map);
-  rig::writePng(preview, rig::linearToSrgb8(map, rig::cli::previewExposure(map)));
+  // The map and its preview are one result: both are written under temporary names and only
+  // then moved into place, so a failure leaves neither a new map beside an old preview nor a
+  // map without one.
+  const std::string stem = out.substr(0, out.size() - 4);
+  const std::string exrTemp = stem + ".partial.exr", pngTemp = stem + ".partial.png";
+  try {
+    rig::writeExr(exrTemp, map);
+    rig::writePng(pngTemp, rig::linearToSrgb8(map, rig::cli::previewExposure(map)));
+    moveIntoPlace(pngTemp, preview);
+    moveIntoPlace(exrTemp, out);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(exrTemp, ignored);
+    std::filesystem::remove(pngTemp, ignored);
+    throw;
+  }
   std::cout << "wrote " << out << " and " << preview << "\n";
   return 0;
 }
