@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -80,6 +81,36 @@ cv::Mat radianceMap(float level) {
     for (int u = 0; u < kWidth; ++u)
       map.at<cv::Vec3f>(v, u) = cv::Vec3f(level * (1 + u), level * (1 + v), level);
   return map;
+}
+
+// light_i and probe_i are compared only where both records put them at the same point: a map
+// taken elsewhere (rig process chose its own points) is listed as not evaluated, not scored.
+TEST_F(EvalLayout, LightsPairOnlyWhereTheyWereTakenAtTheSamePoint) {
+  writeExr(in(gt(), "probe_0.exr"), radianceMap(1.f));
+  writeExr(in(gt(), "probe_1.exr"), radianceMap(1.f));
+  writeExr(in(pred(), "light_0.exr"), radianceMap(1.f));
+  writeExr(in(pred(), "light_1.exr"), radianceMap(1.f));
+  std::ofstream(in(gt(), "scene.json")) << R"({"probes": [
+      {"file": "probe_0.exr", "position": [0, 0, 1]},
+      {"file": "probe_1.exr", "position": [1, 0, 0]}]})";
+  std::ofstream(in(pred(), "manifest.json")) << R"({"probes": [
+      {"map": "light_0.exr", "point": [0.004, 0, 1.003]},
+      {"map": "light_1.exr", "point": [0.05, 0.05, 2.08]}]})";
+  EvalSources sources;
+  sources.gtDir = gt();
+  sources.predDir = pred();
+  const EvalFiles files = discoverFiles(sources);
+  ASSERT_EQ(files.lights.size(), 1u);
+  EXPECT_EQ(files.lights[0].name, "light_0");
+  // (The other lines are the depth, normals and reflectance this folder does not have.)
+  const auto light1 =
+      std::find_if(files.missing.begin(), files.missing.end(),
+                   [](const std::string& line) { return line.rfind("light_1", 0) == 0; });
+  ASSERT_NE(light1, files.missing.end());
+  EXPECT_NE(light1->find("light_1: taken at (0.050, 0.050, 2.080), probe_1 at "
+                         "(1.000, 0.000, 0.000): not the same point"),
+            std::string::npos)
+      << *light1;
 }
 
 TEST_F(EvalLayout, SynthGroundTruthAgainstOurPredictions) {

@@ -2,9 +2,15 @@
 #include "tools/eval/layout.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <regex>
+
+#include <nlohmann/json.hpp>
 
 #include "pipeline/core/atomic_file.h"
 #include "pipeline/core/error.h"
@@ -111,6 +117,43 @@ void discoverReflectance(const EvalSources& sources, const Search& gt, EvalFiles
   }
 }
 
+// Where each map was taken, by file name, from the folder's own record: a `rig process` result's
+// manifest.json (probes[].map, probes[].point) or a `rig synth` room's scene.json
+// (probes[].file, probes[].position). Empty when the folder records none (then maps pair by
+// index alone); a record that cannot be read counts as none.
+std::map<std::string, std::array<double, 3>> recordedPoints(const std::string& dir,
+                                                            const std::string& recordName,
+                                                            const char* fileKey,
+                                                            const char* pointKey) {
+  std::map<std::string, std::array<double, 3>> points;
+  if (dir.empty()) return points;
+  std::ifstream in(joined(dir, recordName));
+  if (!in) return points;
+  const nlohmann::json record = nlohmann::json::parse(in, nullptr, false);
+  if (!record.is_object() || !record.contains("probes") || !record["probes"].is_array()) {
+    return points;
+  }
+  for (const auto& probe : record["probes"]) {
+    if (!probe.is_object() || !probe.contains(fileKey) || !probe.contains(pointKey)) continue;
+    const auto& point = probe[pointKey];
+    if (!probe[fileKey].is_string() || !point.is_array() || point.size() != 3) continue;
+    std::array<double, 3> xyz{};
+    bool numbers = true;
+    for (int k = 0; k < 3; ++k) {
+      numbers = numbers && point[k].is_number();
+      if (numbers) xyz[k] = point[k].get<double>();
+    }
+    if (numbers) points[probe[fileKey].get<std::string>()] = xyz;
+  }
+  return points;
+}
+
+std::string pointText(const std::array<double, 3>& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", p[0], p[1], p[2]);
+  return text;
+}
+
 void discoverLights(const EvalSources& sources, EvalFiles& files) {
   if (sources.light.empty() != sources.lightGt.empty()) {
     throw Error("--light and --light-gt must be given together (prediction and ground truth)");
@@ -129,6 +172,12 @@ void discoverLights(const EvalSources& sources, EvalFiles& files) {
     if (!dir.empty()) search.tried.push_back(joined(dir, name));
     return search.described();
   };
+  // Maps are compared only where they were taken at the same point: light_i and probe_i need
+  // not be (rig process chooses its points when none are given), and a map from elsewhere
+  // would be scored as if it were wrong.
+  const auto lightPoints = recordedPoints(sources.predDir, "manifest.json", "map", "point");
+  const auto probePoints = recordedPoints(sources.gtDir, "scene.json", "file", "position");
+  constexpr double kSamePointMetres = 0.01;
   for (const auto& [index, path] : lights) {
     const std::string name = "light_" + std::to_string(index);
     const auto probe = probes.find(index);
@@ -136,9 +185,23 @@ void discoverLights(const EvalSources& sources, EvalFiles& files) {
       files.missing.push_back(name + ": no ground truth (" +
                               partner(sources.gtDir, "probe_" + std::to_string(index) + ".exr") +
                               ")");
-    } else {
-      files.lights.push_back({name, {path, probe->second}});
+      continue;
     }
+    const auto at = lightPoints.find(name + ".exr");
+    const auto truthAt = probePoints.find("probe_" + std::to_string(index) + ".exr");
+    if (at != lightPoints.end() && truthAt != probePoints.end()) {
+      double squared = 0;
+      for (int k = 0; k < 3; ++k) {
+        squared += (at->second[k] - truthAt->second[k]) * (at->second[k] - truthAt->second[k]);
+      }
+      if (std::sqrt(squared) > kSamePointMetres) {
+        files.missing.push_back(name + ": taken at " + pointText(at->second) + ", probe_" +
+                                std::to_string(index) + " at " + pointText(truthAt->second) +
+                                ": not the same point");
+        continue;
+      }
+    }
+    files.lights.push_back({name, {path, probe->second}});
   }
   for (const auto& [index, path] : probes) {
     if (!lights.count(index)) {
