@@ -233,6 +233,22 @@ void writeAll(const ProcessResult& result, const fs::path& dir, int threads,
   });
 }
 
+// --overwrite replaces an earlier result (or an empty folder), never any folder: a mistyped
+// --out with --overwrite must not delete someone's files.
+void requireReplaceable(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw Error(dir.string() +
+                ": exists and is not a folder; --overwrite replaces only an "
+                "earlier result folder");
+  }
+  if (!fs::is_empty(dir, ec) && !fs::exists(dir / "manifest.json", ec)) {
+    throw Error(dir.string() +
+                ": exists and holds no manifest.json, so it is not an earlier "
+                "result; --overwrite replaces only those");
+  }
+}
+
 }  // namespace
 
 void checkResultDirectory(const std::string& dirPath, bool overwrite) {
@@ -241,6 +257,7 @@ void checkResultDirectory(const std::string& dirPath, bool overwrite) {
   if (fs::exists(dir, ec) && !overwrite) {
     throw Error(dir.string() + ": already exists (choose another --out or pass --overwrite)");
   }
+  if (fs::exists(dir, ec)) requireReplaceable(dir);
   fs::path parent = dir.parent_path();
   if (parent.empty()) parent = ".";
   if (!fs::is_directory(parent, ec))
@@ -257,6 +274,7 @@ nlohmann::json writeProcessResult(const ProcessResult& result, const std::string
   if (fs::exists(dir, ec) && !options.overwrite) {
     throw Error(dir.string() + ": already exists (choose another --out or pass --overwrite)");
   }
+  if (fs::exists(dir, ec)) requireReplaceable(dir);
   nlohmann::json manifest = options.manifest;
   writeFolderAtomically(
       dir.string(),

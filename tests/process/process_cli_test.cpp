@@ -76,6 +76,15 @@ TEST_F(ProcessCli, WritesACompleteFolderWhoseChecksumsVerify) {
       runRig("process " + pairArgs() + " --model none --quiet --overwrite --out " + out.string());
   EXPECT_EQ(overwrite.exitCode, 0) << overwrite.output;
   EXPECT_EQ(lineCount(overwrite.output), 1u) << "--quiet prints only the result line";
+
+  // --overwrite replaces an earlier result, not any folder a mistyped --out names.
+  const fs::path notes = root_ / "notes";
+  fs::create_directories(notes);
+  std::ofstream(notes / "todo.txt") << "keep me\n";
+  const auto refused =
+      runRig("process " + pairArgs() + " --model none --quiet --overwrite --out " + notes.string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(refused, 1, "no manifest.json")) << refused.output;
+  EXPECT_TRUE(fs::exists(notes / "todo.txt"));
 }
 
 TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectance) {

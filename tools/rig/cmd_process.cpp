@@ -129,7 +129,7 @@ int runProcess(int argc, char** argv) {
              shortNumber(manhattanDefaults.thresholdDegrees))
       .value("manhattan-eps", "E", "guided-filter regulariser (smaller follows edges)",
              shortNumber(manhattanDefaults.eps))
-      .flag("overwrite", "replace DIR if it exists")
+      .flag("overwrite", "replace DIR if it holds an earlier result (a manifest.json) or is empty")
       .flag("quiet", "no progress on stderr")
       .required("out", "DIR", "results folder");
   if (!options.parse(argc, argv)) return 0;
