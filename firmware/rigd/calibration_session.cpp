@@ -2,14 +2,17 @@
 #include "firmware/rigd/calibration_session.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -62,7 +65,7 @@ int CalibrationSession::addShot(const cv::Mat& topRgb, const cv::Mat& bottomRgb)
 }
 
 std::string CalibrationSession::solveAndInstall(const std::string& rigBinary,
-                                                const std::string& target) {
+                                                const std::string& target, double timeoutSeconds) {
   if (shots_ == 0) throw rig::Error("calibration: no checkerboard pair was captured");
   const std::string fresh = target + ".new";
   std::error_code ec;
@@ -75,6 +78,11 @@ std::string CalibrationSession::solveAndInstall(const std::string& rigBinary,
   const pid_t child = ::fork();
   if (child < 0) throw rig::Error(std::string("calibration: fork: ") + std::strerror(errno));
   if (child == 0) {
+    // The worker that forks blocks the daemon's signals; an exec keeps that mask, and a solver
+    // that cannot be sent SIGTERM outlives `systemctl stop`.
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
     const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0640);
     if (out >= 0) {
       ::dup2(out, 1);
@@ -88,7 +96,36 @@ std::string CalibrationSession::solveAndInstall(const std::string& rigBinary,
     ::_exit(127);
   }
   int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(timeoutSeconds));
+  bool timedOut = false;
+  for (;;) {
+    const pid_t done = ::waitpid(child, &status, WNOHANG);
+    if (done == child || (done < 0 && errno != EINTR)) break;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      timedOut = true;
+      ::kill(child, SIGTERM);
+      bool ended = false;
+      for (int i = 0; i < 40 && !ended; ++i) {  // 2 s to end on its own
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        ended = ::waitpid(child, &status, WNOHANG) == child;
+      }
+      if (!ended) {
+        ::kill(child, SIGKILL);  // not reaped yet, so the pid is still the child's
+        while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+        }
+      }
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (timedOut) {
+    std::filesystem::remove(fresh, ec);
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%g", timeoutSeconds);
+    throw rig::Error("calibration refused: " + rigBinary + " calibrate did not finish within " +
+                     limit + " s and was stopped");
   }
   std::string lastLine;
   if (FILE* file = std::fopen(log.c_str(), "r")) {

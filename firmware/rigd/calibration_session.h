@@ -34,8 +34,11 @@ class CalibrationSession {
 
   // Runs `rigBinary calibrate --images FOLDER --board WxH --square S --out TARGET.new`; when it
   // succeeds (its quality gate passed) the previous TARGET is kept as TARGET.previous and the
-  // new one renamed over TARGET. Throws rig::Error with the solver's last output line.
-  std::string solveAndInstall(const std::string& rigBinary, const std::string& target);
+  // new one renamed over TARGET. Throws rig::Error with the solver's last output line. A solver
+  // still running after timeoutSeconds is stopped (SIGTERM, then SIGKILL) and refused, so a
+  // runaway one cannot keep the rig "solving" for ever.
+  std::string solveAndInstall(const std::string& rigBinary, const std::string& target,
+                              double timeoutSeconds = 900);
 
  private:
   std::string folder_;
