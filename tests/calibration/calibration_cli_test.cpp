@@ -94,6 +94,15 @@ TEST_F(CalibrationCliTest, CalibrateRefusesBadBoardsAndUnpairedCaptures) {
   EXPECT_NE(noBoard.exitCode, 0);
   EXPECT_NE(noBoard.output.find("top.front"), std::string::npos) << noBoard.output;
   EXPECT_FALSE(fs::exists(path("rig.yaml")));
+  // Numbers out of range are refused by name, not clamped or left to fail deep inside OpenCV.
+  for (const std::string& bad : {std::string(" --fov 0.001"), std::string(" --fov 1e6"),
+                                 std::string(" --min-views 0"), std::string(" --threads 0")}) {
+    const auto refused = runRig("calibrate --images " + dir_.string() +
+                                " --board 9x6 --square 0.04 --out " + path("rig.yaml") + bad);
+    EXPECT_TRUE(rig::testing::isOneLineRefusal(refused, 2, bad.substr(1, bad.find(' ', 1) - 1)))
+        << bad << ": " << refused.output;
+  }
+  EXPECT_FALSE(fs::exists(path("rig.yaml")));
 }
 
 }  // namespace

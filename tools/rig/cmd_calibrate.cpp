@@ -94,14 +94,24 @@ int runCalibrate(int argc, char** argv) {
   settings.topSerial = options.text("top-serial");
   settings.bottomSerial = options.text("bottom-serial");
   settings.nominalFovDegrees = options.positive("fov");
+  // A fisheye lens of a 360 camera covers 180-220 degrees; far outside, the lens guess (and
+  // the adaptive threshold's window) stop making sense.
+  if (settings.nominalFovDegrees < 90 || settings.nominalFovDegrees > 270) {
+    throw UsageError("--fov must be 90..270 degrees");
+  }
   settings.maxRmsPixels = options.positive("max-rms");
   settings.maxResidualDisparityPixels = options.positive("max-disparity");
-  settings.minViewsPerLens = static_cast<int>(std::max(1L, options.integer("min-views")));
-  settings.minSharedPairs = static_cast<int>(std::max(1L, options.integer("min-shared")));
+  const long minViews = options.integer("min-views"), minShared = options.integer("min-shared");
+  if (minViews < 1 || minViews > 1000) throw UsageError("--min-views must be 1..1000");
+  if (minShared < 1 || minShared > 1000) throw UsageError("--min-shared must be 1..1000");
+  settings.minViewsPerLens = static_cast<int>(minViews);
+  settings.minSharedPairs = static_cast<int>(minShared);
   const long terms = options.integer("distortion-terms");
   if (terms < 0 || terms > 4) throw UsageError("--distortion-terms must be 0..4");
   settings.distortionTerms = static_cast<int>(terms);
-  settings.threads = static_cast<int>(std::clamp(options.integer("threads"), 1L, 64L));
+  const long threads = options.integer("threads");
+  if (threads < 1 || threads > 64) throw UsageError("--threads must be 1..64");
+  settings.threads = static_cast<int>(threads);
   const auto pairs = readCaptures(options.text("images"));
   const rig::calibration::CalibrationResult result =
       rig::calibration::calibrateRig(pairs, board, settings);

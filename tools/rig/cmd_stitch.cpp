@@ -53,7 +53,9 @@ int runStitch(int argc, char** argv) {
         frame, input, options.flagSet("rectify"));
   } else if (options.flagSet("lens-circles")) {
     if (options.flagSet("rectify")) throw UsageError("--rectify needs --calib");
-    const auto lenses = rig::calibration::lensGuesses(frame, options.positive("fov"));
+    const double fov = options.positive("fov");
+    if (fov < 90 || fov > 270) throw UsageError("--fov must be 90..270 degrees");
+    const auto lenses = rig::calibration::lensGuesses(frame, fov);
     const rig::lens::StitchMaps maps = rig::lens::buildStitchMaps(
         lenses[0], lenses[1], frame.cols, frame.rows, rig::Equirect(frame.cols, frame.rows));
     equirect = rig::lens::stitch(maps, frame);
