@@ -3,11 +3,13 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include <Eigen/LU>
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "calibration/rectification.h"
 #include "pipeline/core/atomic_file.h"
 #include "pipeline/core/error.h"
 
@@ -135,7 +137,34 @@ lens::FisheyeLens readLens(const FieldReader& in, double& rmsPixels) {
   lens.rotation = in.rotation("rotation");
   rmsPixels = in.real("rms_pixels");
   if (rmsPixels < 0.0) in.fail("rms_pixels", "must not be negative");
+  // The model must map angle to radius one to one over the lens's field: where r(theta) stops
+  // increasing, two directions land on one pixel and the stitched image folds over.
+  const double halfFov = lens.fovDegrees * M_PI / 360.0;
+  double previous = 0.0;
+  for (int step = 1; step <= 200; ++step) {
+    const double theta = halfFov * step / 200.0, t2 = theta * theta;
+    const double r = theta * (1 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
+    if (!(r > previous)) {
+      in.fail("distortion", "makes the radius stop increasing at " +
+                                std::to_string(static_cast<int>(std::lround(theta * 180 / M_PI))) +
+                                " degrees, inside the field of view");
+    }
+    previous = r;
+  }
   return lens;
+}
+
+// The lens centres must lie inside the frame they describe.
+void requireCentresInFrame(const FieldReader& in, const CameraCalibration& camera) {
+  for (const auto& [name, lens] :
+       {std::pair<const char*, const lens::FisheyeLens*>{"front", &camera.front},
+        std::pair<const char*, const lens::FisheyeLens*>{"rear", &camera.rear}}) {
+    const Eigen::Vector2d c = lens->centre;
+    if (!(c.x() >= 0 && c.x() < camera.frameWidth && c.y() >= 0 && c.y() < camera.frameHeight)) {
+      in.child(name).fail("centre", "lies outside the " + std::to_string(camera.frameWidth) + "x" +
+                                        std::to_string(camera.frameHeight) + " frame");
+    }
+  }
 }
 
 CameraCalibration readCamera(const FieldReader& in) {
@@ -148,6 +177,7 @@ CameraCalibration readCamera(const FieldReader& in) {
     in.fail("frame_width", "must be twice frame_height (dual-fisheye frame)");
   camera.front = readLens(in.child("front"), camera.frontRmsPixels);
   camera.rear = readLens(in.child("rear"), camera.rearRmsPixels);
+  requireCentresInFrame(in, camera);
   return camera;
 }
 
@@ -206,6 +236,16 @@ RigCalibration readRigFile(const std::string& path) {
     in.fail("baseline_metres", "differs from the length of bottom_to_top_translation");
   rig.topRectification = in.rotation("top_rectification");
   rig.bottomRectification = in.rotation("bottom_rectification");
+  // The rectifications follow from the pose (rectification.h); ones that do not were edited or
+  // belong to another rig, and would stitch a pair whose rows do not match.
+  const Rectification expected =
+      rectifyingRotations(rig.bottomToTopRotation, rig.bottomToTopTranslation);
+  if ((expected.top - rig.topRectification).norm() > 1e-5) {
+    in.fail("top_rectification", "does not follow from bottom_to_top_rotation and translation");
+  }
+  if ((expected.bottom - rig.bottomRectification).norm() > 1e-5) {
+    in.fail("bottom_rectification", "does not follow from bottom_to_top_rotation and translation");
+  }
   const FieldReader quality = in.child("quality");
   rig.residualDisparityPixels = quality.real("residual_disparity_pixels");
   rig.viewsUsed = quality.integer("views_used");

@@ -1,6 +1,8 @@
 // Tests of rig.yaml: round trip, and refusal of malformed, other-version and other-size files.
 #include "calibration/rig_file.h"
 
+#include "calibration/rectification.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -47,8 +49,10 @@ RigCalibration sampleRig() {
       Eigen::AngleAxisd(0.004, Eigen::Vector3d(0.3, 0.1, 1).normalized()).matrix();
   rig.bottomToTopTranslation = {0.001, 0.1498, -0.0007};
   rig.baselineMetres = rig.bottomToTopTranslation.norm();
-  rig.topRectification = Eigen::AngleAxisd(0.003, Eigen::Vector3d::UnitX()).matrix();
-  rig.bottomRectification = Eigen::AngleAxisd(-0.002, Eigen::Vector3d::UnitZ()).matrix();
+  const Rectification rectification =
+      rectifyingRotations(rig.bottomToTopRotation, rig.bottomToTopTranslation);
+  rig.topRectification = rectification.top;
+  rig.bottomRectification = rectification.bottom;
   rig.residualDisparityPixels = 0.07;
   rig.viewsUsed = 17;
   rig.viewsRejected = 3;
@@ -158,6 +162,19 @@ TEST_F(RigFileTest, RefusesInconsistentValues) {
               HasSubstr("differs from the length"));
   EXPECT_THAT(errorAfterEdit("fov_degrees: [^\n]*", "fov_degrees: -5."),
               HasSubstr("'top.front.fov_degrees' must be in (0, 360)"));
+}
+
+// Geometry that no calibration of this rig gives: a lens centre off the frame, a distortion
+// that folds the image over inside the field of view, a rectification edited or from another
+// rig (it must follow from the stored pose).
+TEST_F(RigFileTest, RefusesImpossibleGeometry) {
+  EXPECT_THAT(errorAfterEdit("(centre: !!opencv-matrix[^\\[]*\\[ *)[-0-9.e+]+", "$015000.0"),
+              HasSubstr("'top.front.centre' lies outside the 2560x1280 frame"));
+  EXPECT_THAT(errorAfterEdit("(distortion: !!opencv-matrix[^\\[]*\\[ *)[-0-9.e+]+", "$01-1.0"),
+              HasSubstr("'top.front.distortion' makes the radius stop increasing"));
+  EXPECT_THAT(errorAfterEdit("(top_rectification: !!opencv-matrix[^\\[]*\\[)[^\\]]*",
+                             "$01 1., 0., 0., 0., 1., 0., 0., 0., 1. "),
+              HasSubstr("'top_rectification' does not follow from bottom_to_top_rotation"));
 }
 
 TEST_F(RigFileTest, RefusesNonRotation) {
