@@ -45,12 +45,30 @@ class LibavHevcDecoder final : public VideoDecoder {
     // libavcodec reads a little past the end: give it a padded copy.
     padded_.assign(data, data + size);
     padded_.resize(size + AV_INPUT_BUFFER_PADDING_SIZE, 0);
+    int result = send(size);
+    if (result == AVERROR(EAGAIN)) {
+      // The decoder's output is full: it must be read before this packet is taken, and the
+      // packet sent again (dropping it would corrupt the stream until the next keyframe).
+      if (const int e = drain(pictures)) return e;
+      result = send(size);
+    }
+    if (result < 0) return -EBADMSG;
+    return drain(pictures);
+  }
+
+ private:
+  int send(size_t size) {
     packet_->data = padded_.data();
     packet_->size = static_cast<int>(size);
-    int result = avcodec_send_packet(context_.get(), packet_.get());
+    const int result = avcodec_send_packet(context_.get(), packet_.get());
     packet_->data = nullptr;
     packet_->size = 0;
-    if (result < 0 && result != AVERROR(EAGAIN)) return -EBADMSG;
+    return result;
+  }
+
+  // Every picture the decoder has ready; 0 once it wants more input.
+  int drain(std::vector<cv::Mat>& pictures) {
+    int result = 0;
     for (;;) {
       result = avcodec_receive_frame(context_.get(), frame_.get());
       if (result == AVERROR(EAGAIN) || result == AVERROR_EOF) return 0;
@@ -69,7 +87,6 @@ class LibavHevcDecoder final : public VideoDecoder {
     }
   }
 
- private:
   CodecContext context_;
   FramePtr frame_;
   PacketPtr packet_;
