@@ -87,6 +87,20 @@ TEST_F(ProcessCli, WritesACompleteFolderWhoseChecksumsVerify) {
   EXPECT_TRUE(fs::exists(notes / "todo.txt"));
 }
 
+// A result records every input file that changed it, with its checksum.
+TEST_F(ProcessCli, TheManifestListsEveryInputFile) {
+  const fs::path out = root_ / "with_depth";
+  const auto run = runRig("process " + pairArgs() + " --model none --quiet --depth " +
+                          room("depth.exr") + " --out " + out.string());
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  std::ifstream in(out / "manifest.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  ASSERT_TRUE(manifest["inputs"].contains("depth")) << manifest["inputs"].dump();
+  EXPECT_EQ(manifest["inputs"]["depth"]["sha256"].get<std::string>(),
+            rig::sha256OfFile(room("depth.exr")));
+  EXPECT_FALSE(manifest["inputs"].contains("calib"));
+}
+
 TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectance) {
   std::map<std::string, cv::Mat> reflectance;
   for (const std::string mode : {"default", "off"}) {

@@ -293,9 +293,12 @@ int runProcess(int argc, char** argv) {
       {"bottom",
        {{"path", options.text("bottom")}, {"sha256", rig::sha256OfFile(options.text("bottom"))}}},
   };
-  if (options.has("hdr")) {
-    inputs["hdr"] = {{"path", options.text("hdr")},
-                     {"sha256", rig::sha256OfFile(options.text("hdr"))}};
+  // Every file that changes the result, so a folder says what it was made from.
+  for (const char* file : {"hdr", "calib", "depth", "normals"}) {
+    if (options.has(file)) {
+      inputs[file] = {{"path", options.text(file)},
+                      {"sha256", rig::sha256OfFile(options.text(file))}};
+    }
   }
   if (model) inputs["model"] = {{"path", modelPath}, {"sha256", rig::sha256OfFile(modelPath)}};
   nlohmann::json parameters = rig::process::processParameters(settings, capture.top.rows);
