@@ -178,7 +178,9 @@ int ReplayCamera::nextFrame(Frame& frame, int timeoutMs) {
   // A manual exposure other than the recording's changes the picture as it would on the
   // device (bracketing replays this way), so the bytes are encoded again from the result.
   const int recordedExposure = manualExposure(recordedControlsAt(recorded.monotonicNs));
-  const int exposure = manualExposure(controls_);
+  // The frame handed out next was already being exposed when the control changed: like a UVC
+  // camera, the new exposure shows from the frame after it.
+  const int exposure = next_ - 1 < exposureFromFrame_ ? exposureBefore_ : manualExposure(controls_);
   if (!faults_.ignoresExposure && !frame.image.empty() && recordedExposure > 0 && exposure > 0 &&
       exposure != recordedExposure) {
     frame.image = exposeBy(frame.image, static_cast<double>(exposure) / recordedExposure);
@@ -214,11 +216,16 @@ CameraControls ReplayCamera::recordedControlsAt(int64_t monotonicNs) const {
 
 int ReplayCamera::setControls(const CameraControls& controls) {
   if (!open_) return unplugged_ ? -ENODEV : -EBADF;
+  const int exposureBefore = manualExposure(controls_);
   if (controls.autoExposure) controls_.autoExposure = controls.autoExposure;
   if (controls.exposureTime100us) controls_.exposureTime100us = controls.exposureTime100us;
   if (controls.gain) controls_.gain = controls.gain;
   if (controls.autoWhiteBalance) controls_.autoWhiteBalance = controls.autoWhiteBalance;
   if (controls.whiteBalanceKelvin) controls_.whiteBalanceKelvin = controls.whiteBalanceKelvin;
+  if (manualExposure(controls_) != exposureBefore) {
+    exposureBefore_ = exposureBefore;
+    exposureFromFrame_ = next_ + 1;
+  }
   return 0;
 }
 

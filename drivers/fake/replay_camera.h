@@ -66,6 +66,10 @@ class ReplayCamera final : public Camera {
   Clock& clock_;
   std::vector<RecordedFrame> frames_;
   CameraControls controls_;
+  // The exposure in force before the last change, and the first frame index the change shows
+  // in (the frame being exposed when it came keeps the old one).
+  int exposureBefore_ = 0;
+  size_t exposureFromFrame_ = 0;
   size_t next_ = 0;
   bool open_ = false;
   bool streaming_ = false;

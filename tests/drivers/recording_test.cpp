@@ -212,6 +212,10 @@ TEST(ReplayCamera, ManualExposureChangesThePictureByItsRatio) {
     controls.exposureTime100us = exposure;
     EXPECT_EQ(camera.setControls(controls), 0);
     Frame frame;
+    // The frame being exposed when the control changed keeps the old exposure, as on a UVC
+    // camera; the change shows from the one after.
+    EXPECT_EQ(camera.nextFrame(frame, 100), 0);
+    EXPECT_TRUE(sameImage(frame.image, top)) << "the change showed a frame early";
     EXPECT_EQ(camera.nextFrame(frame, 100), 0);
     // The bytes a capture stores say the same as the decoded image.
     EXPECT_TRUE(sameImage(decodeImageBytes(frame.encoded), frame.image));
