@@ -181,22 +181,27 @@ TEST(Rigd, PressDuringProcessingIsQueuedThenProcessed) {
   EXPECT_TRUE(log.contains("processing -> capturing on click"));
 }
 
+// Two presses, at 0.7 s and 3 s; a short press is acted on at its release (820 ms), the
+// capture then waits for a third top frame after the press (#13 at ~878 ms), which is when the
+// top camera goes away, for 0.6 s.
+ReplayRigOptions unplugDuringTheFirstCapture() {
+  ReplayRigOptions ro;
+  const int64_t start = 5000000000;
+  rig::drivers::ButtonScript script;
+  script.press(start + 700000000, 100000000).press(start + 3000000000LL, 100000000);
+  ro.script = script;
+  ro.topFaults.unplugAtSequence = 13;
+  ro.topFaults.replugAfterNs = 600000000;
+  return ro;
+}
+
 TEST(Rigd, UnpluggedCameraIsAnErrorUntilReplugThenThePressWorks) {
   TempDir dir("unplug");
   RecordingSpec spec;
   spec.frames = 60;
   rig::testing::writeRecording(dir / "rec", spec);
   const auto config = rig::testing::testConfig(dir.path());
-  ReplayRigOptions ro;
-  // A short press is acted on at its release (820 ms); the capture then waits for a third top
-  // frame after the press (#13 at ~878 ms), which is when the camera goes away.
-  const int64_t t0 = 5000000000;
-  rig::drivers::ButtonScript script;
-  script.press(t0 + 700000000, 100000000).press(t0 + 3000000000LL, 100000000);
-  ro.script = script;
-  ro.topFaults.unplugAtSequence = 13;
-  ro.topFaults.replugAfterNs = 600000000;
-  ReplayRig rig(dir / "rec", ro);
+  ReplayRig rig(dir / "rec", unplugDuringTheFirstCapture());
   LogCapture log;
   Daemon* d = nullptr;
   ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
@@ -411,14 +416,7 @@ TEST(Rigd, AFailedBracketDoesNotShiftTheNextCapturesExposures) {
   auto config = rig::testing::testConfig(dir.path());
   config.bracketing.exposures = 3;
   config.bracketing.stops = 2;
-  ReplayRigOptions ro;
-  const int64_t start = 5000000000;
-  rig::drivers::ButtonScript script;
-  script.press(start + 700000000, 100000000).press(start + 3000000000LL, 100000000);
-  ro.script = script;
-  ro.topFaults.unplugAtSequence = 13;
-  ro.topFaults.replugAfterNs = 600000000;
-  ReplayRig rig(dir / "rec", ro);
+  ReplayRig rig(dir / "rec", unplugDuringTheFirstCapture());
   LogCapture log;
   Daemon* d = nullptr;
   ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
