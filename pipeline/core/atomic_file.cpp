@@ -22,6 +22,17 @@ void writeAtomically(const std::string& path,
       (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
                                target.extension().string()))
           .string();
+  // The usual reasons a write fails, named before the writer (OpenCV, OpenEXR) reports only
+  // that it could not open the file.
+  const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    throw Error(path + ": cannot write (folder " + folder.string() + " does not exist)");
+  }
+  if (::access(folder.c_str(), W_OK) != 0) {
+    throw Error(path + ": cannot write (folder " + folder.string() + ": " + std::strerror(errno) +
+                ")");
+  }
   try {
     write(tempPath);
   } catch (...) {

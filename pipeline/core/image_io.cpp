@@ -101,6 +101,9 @@ cv::Mat readExr(const std::string& path) {
 }
 
 void writePng(const std::string& path, const cv::Mat& image) {
+  // OpenCV picks the format by the extension: without ".png" it fails with a multi-line
+  // exception, or with ".jpg" silently writes a JPEG.
+  if (extensionOf(path) != ".png") throw Error(path + ": a PNG file's name must end in .png");
   if (image.empty() || image.depth() != CV_8U) {
     throw Error(path + ": only 8-bit images can be written as PNG");
   }

@@ -124,6 +124,28 @@ TEST_F(ImageIo, FailedWriteLeavesNothingBehind) {
   EXPECT_THROW(writeExr(path("no/such/dir/x.exr"), cv::Mat(2, 4, CV_32F, cv::Scalar(1))), Error);
 }
 
+// A failed write says why in one line: the missing folder, or a name OpenCV would not write a
+// PNG under (".jpg" would silently give a JPEG).
+TEST_F(ImageIo, WriteFailuresSayWhy) {
+  const cv::Mat grey(2, 4, CV_8U, cv::Scalar(7));
+  try {
+    writePng(path("missing/x.png"), grey);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing does not exist"), std::string::npos) << e.what();
+  }
+  for (const char* name : {"x.jpg", "x"}) {
+    try {
+      writePng(path(name), grey);
+      FAIL() << name;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("must end in .png"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
 TEST_F(ImageIo, PlyHasHeaderAndBinaryVertices) {
   PointCloud cloud;
   cloud.points = {{1, 2, 3}, {-1, 0.5f, 4}};
