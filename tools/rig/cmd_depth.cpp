@@ -51,6 +51,13 @@ int runDepth(int argc, char** argv) {
       rig::depth::estimateDepth(top, bottom, baseline, depthOptions);
 
   const std::string out = options.text("out");
+  // The results merge into an existing folder: into a rig synth room they would replace its
+  // ground-truth depth.exr with our estimate.
+  if (std::filesystem::exists(std::filesystem::path(out) / "scene.json")) {
+    throw rig::Error(out +
+                     ": is a rig synth room (scene.json); writing there would replace its "
+                     "ground-truth depth.exr, choose another --out");
+  }
   rig::writeFolderAtomically(out, [&](const std::string& partial) {
     const std::filesystem::path dir = partial;
     rig::writeExr((dir / "depth.exr").string(), result.depth);
