@@ -89,7 +89,8 @@ std::string CalibrationSession::solveAndInstall(const std::string& rigBinary,
       ::dup2(out, 2);
     }
     ::execlp(rigBinary.c_str(), rigBinary.c_str(), "calibrate", "--images", folder_.c_str(),
-             "--board", board, "--square", square, "--out", fresh.c_str(),
+             "--board", board, "--square", square, "--out", fresh.c_str(), "--top-serial",
+             topSerial_.c_str(), "--bottom-serial", bottomSerial_.c_str(),
              static_cast<char*>(nullptr));
     static const char kFailed[] = "rigd: cannot run the rig binary (exec failed)\n";
     [[maybe_unused]] const ssize_t written = ::write(2, kFailed, sizeof kFailed - 1);

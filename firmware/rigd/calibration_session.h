@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
@@ -30,6 +31,12 @@ class CalibrationSession {
   // Saves the pair as top_NN.png / bottom_NN.png; returns the shot number.
   int addShot(const cv::Mat& topRgb, const cv::Mat& bottomRgb);
   int shots() const { return shots_; }
+  // The cameras' serial numbers, written into rig.yaml so that it is refused for other cameras
+  // (empty = unknown, not written).
+  void setSerials(std::string top, std::string bottom) {
+    topSerial_ = std::move(top);
+    bottomSerial_ = std::move(bottom);
+  }
   const std::string& folder() const { return folder_; }
 
   // Runs `rigBinary calibrate --images FOLDER --board WxH --square S --out TARGET.new`; when it
@@ -44,6 +51,7 @@ class CalibrationSession {
   std::string folder_;
   BoardSpec board_;
   int shots_ = 0;
+  std::string topSerial_, bottomSerial_;
 };
 
 // The `rig` binary beside the running executable (rigd and rig are installed together), else

@@ -484,6 +484,7 @@ void Daemon::Impl::accept(Request request, Event::Kind kind) {
     if (!wasCalibrating && machine.calibrating()) {
       try {
         calibration.begin();
+        calibration.setSerials(topStream.identity().serial, bottomStream.identity().serial);
       } catch (const std::exception& e) {
         fail("calibration", e.what());
       }

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -88,6 +89,23 @@ void JobRunner::start() {
   thread_ = std::thread([this] { run(); });
 }
 
+// A rig.yaml that names its cameras' serials is only valid for those cameras: one swapped for
+// another of the same model would be stitched with the wrong lens model, silently. The pair is
+// then kept raw with the reason instead of processed wrong.
+void JobRunner::requireCalibratedCameras(const nlohmann::json& metadata) const {
+  for (const auto& [role, calibrated] :
+       {std::pair<const char*, const std::string*>{"top", &rig_->top.serial},
+        std::pair<const char*, const std::string*>{"bottom", &rig_->bottom.serial}}) {
+    const nlohmann::json identity =
+        metadata.value(role, nlohmann::json::object()).value("identity", nlohmann::json::object());
+    const std::string seen = identity.value("serial", std::string());
+    if (!calibrated->empty() && !seen.empty() && seen != *calibrated) {
+      throw rig::Error(settings_.calibration + " calibrates " + role + " camera " + *calibrated +
+                       ", this pair was taken with " + seen + " (recalibrate the rig)");
+    }
+  }
+}
+
 void JobRunner::stop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -158,6 +176,7 @@ JobOutcome JobRunner::process(const std::string& name) {
                       ? nlohmann::json("none")
                       : nlohmann::json{{"path", modelPath_}, {"sha256", modelSha_}}}};
     try {
+      if (rig_) requireCalibratedCameras(raw.metadata);
       process::Capture capture;
       capture.baseline = settings_.baselineM;
       // With a calibration the frames are dual-fisheye: stitched and rectified to equirects.

@@ -69,6 +69,7 @@ class JobRunner {
  private:
   void run();
   JobOutcome process(const std::string& name);
+  void requireCalibratedCameras(const nlohmann::json& metadata) const;
 
   LockedStore& store_;
   JobSettings settings_;

@@ -13,6 +13,8 @@
 #include <thread>
 #include <utility>
 
+#include "calibration/rectification.h"
+#include "calibration/rig_file.h"
 #include "drivers/fake/fake_filesystem.h"
 #include "firmware/rigd/control_server.h"
 #include "firmware/rigd/daemon.h"
@@ -446,6 +448,82 @@ TEST(Rigd, BracketingOnACameraThatIgnoresExposureFallsBackToOneFrame) {
   EXPECT_TRUE(rig::storage::verifyCapture(captures[0].dir).ok());
 }
 
+// A rig.yaml for two 64-row dual-fisheye frames whose cameras carry these serials.
+void writeRigFor(const std::string& path, const std::string& topSerial,
+                 const std::string& bottomSerial) {
+  rig::calibration::RigCalibration rig;
+  rig.date = "2026-12-24T00:00:00Z";
+  for (auto* camera : {&rig.top, &rig.bottom}) {
+    camera->serial = camera == &rig.top ? topSerial : bottomSerial;
+    camera->frameWidth = 128;
+    camera->frameHeight = 64;
+    for (auto* lens : {&camera->front, &camera->rear}) {
+      lens->fovDegrees = 195;
+      lens->focal = 18;
+      lens->centre = {lens == &camera->front ? 32.0 : 96.0, 32.0};
+    }
+  }
+  rig.bottomToTopTranslation = {0, 0.2, 0};
+  rig.baselineMetres = 0.2;
+  const auto rectification =
+      rig::calibration::rectifyingRotations(rig.bottomToTopRotation, rig.bottomToTopTranslation);
+  rig.topRectification = rectification.top;
+  rig.bottomRectification = rectification.bottom;
+  rig::calibration::writeRigFile(path, rig);
+}
+
+// A calibration made for other cameras (a camera swapped since) is not applied: the pair is
+// kept raw with the reason instead of being stitched with another camera's lens model.
+TEST(Rigd, ARigFileForOtherCamerasIsNotApplied) {
+  TempDir dir("other_cameras");
+  RecordingSpec spec;
+  spec.frames = 30;
+  spec.pressesAtMs = {700};
+  rig::testing::writeRecording(dir / "rec", spec);
+  auto config = rig::testing::testConfig(dir.path());
+  config.calibration = dir / "rig.yaml";
+  writeRigFor(config.calibration, "OTHER-TOP", "TEST-bottom");
+  ReplayRigOptions ro;
+  ro.speed = 2;
+  ReplayRig rig(dir / "rec", ro);
+  LogCapture log;
+  Daemon* d = nullptr;
+  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
+  const auto captures = storedCaptures(config.storage);
+  ASSERT_EQ(captures.size(), 1u);
+  const std::string error = captures[0].manifest["processing"].value("error", std::string());
+  EXPECT_NE(error.find("calibrates top camera OTHER-TOP, this pair was taken with TEST-top"),
+            std::string::npos)
+      << error;
+  EXPECT_FALSE(std::filesystem::exists(captures[0].dir + "/result"));
+  EXPECT_TRUE(std::filesystem::exists(captures[0].dir + "/raw/top.png"));
+}
+
+// The same rig.yaml for these cameras: the frames are stitched with it and processed.
+TEST(Rigd, ARigFileForTheseCamerasStitchesAndProcesses) {
+  TempDir dir("these_cameras");
+  RecordingSpec spec;
+  spec.frames = 30;
+  spec.pressesAtMs = {700};
+  rig::testing::writeRecording(dir / "rec", spec);
+  auto config = rig::testing::testConfig(dir.path());
+  config.calibration = dir / "rig.yaml";
+  writeRigFor(config.calibration, "TEST-top", "TEST-bottom");
+  ReplayRigOptions ro;
+  ro.speed = 2;
+  ReplayRig rig(dir / "rec", ro);
+  LogCapture log;
+  Daemon* d = nullptr;
+  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
+  const auto captures = storedCaptures(config.storage);
+  ASSERT_EQ(captures.size(), 1u);
+  const auto& processing = captures[0].manifest["processing"];
+  EXPECT_FALSE(processing.contains("error")) << processing.dump();
+  EXPECT_TRUE(processing.contains("stitched"));
+  EXPECT_DOUBLE_EQ(processing["baseline_m"].get<double>(), 0.2);
+  EXPECT_TRUE(std::filesystem::exists(captures[0].dir + "/result/reflectance_refined.exr"));
+}
+
 TEST(Rigd, CalibrationModeKeepsShotsAndRefusesAFailedSolve) {
   TempDir dir("calib");
   RecordingSpec spec;
@@ -472,6 +550,9 @@ TEST(Rigd, CalibrationModeKeepsShotsAndRefusesAFailedSolve) {
   EXPECT_TRUE(std::filesystem::exists(config.storage + "/calibration-shots/bottom_00.png"));
   // The noise images hold no board: the solver refuses, nothing is installed, the daemon says so.
   EXPECT_TRUE(log.contains("calibrating -> error on calibration-failed: calibration refused"));
+  // Refused by the solve (exit 1), not by its command line (exit 2): the arguments rigd passes,
+  // the cameras' serials among them, are ones rig calibrate takes.
+  EXPECT_TRUE(log.contains("calibrate exit 1)"));
   EXPECT_FALSE(std::filesystem::exists(config.calibration));
   EXPECT_FALSE(std::filesystem::exists(config.calibration + ".new"));
   EXPECT_EQ(d->status()["fault"], "calibration-failed");
