@@ -44,6 +44,22 @@ TEST_F(DepthCli, WritesDepthConfidencePreviewAndPoints) {
   EXPECT_EQ(readExr((out / "depth.exr").string()).size(), cv::Size(128, 64));
 }
 
+// Numbers that leave nothing to search are refused by name, with no folder written.
+TEST_F(DepthCli, RefusesBaselinesAndRangesThatLeaveNothingToSearch) {
+  const fs::path out = root_ / "bad";
+  for (const std::string& bad : {std::string("--baseline 1e300"), std::string("--baseline 0"),
+                                 std::string("--min-depth 1e300")}) {
+    const std::string args =
+        bad.rfind("--baseline", 0) == 0
+            ? "--top " + room("top.png") + " --bottom " + room("bottom.png") + " " + bad
+            : pair() + " " + bad;
+    const auto run = runRig("depth " + args + " --out " + out.string());
+    EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, bad.substr(0, bad.find(' '))))
+        << bad << ": " << run.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 // Into a rig synth room the results would replace its ground-truth depth.exr.
 TEST_F(DepthCli, RefusesToOverwriteARoomsGroundTruth) {
   const std::string truth = sha256OfFile(room("depth.exr"));

@@ -43,6 +43,11 @@ int runDepth(int argc, char** argv) {
   depthOptions.matcher = parseMatcher(options.text("matcher"));
   depthOptions.minDepth = options.positive("min-depth");
   const double baseline = options.number("baseline");
+  // Beyond these the disparity search is empty or a single step: no depth, yet exit 0.
+  if (!(baseline > 0 && baseline <= 10)) {
+    throw rig::cli::UsageError("--baseline must be in (0, 10] metres");
+  }
+  if (depthOptions.minDepth > 100) throw rig::cli::UsageError("--min-depth must be at most 100 m");
   const std::string topPath = options.text("top");
   const std::string bottomPath = options.text("bottom");
   const cv::Mat top = rig::readPng(topPath);

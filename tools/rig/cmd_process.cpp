@@ -235,6 +235,7 @@ int runProcess(int argc, char** argv) {
         options.has("baseline") ? options.positive("baseline") : rigFile.baselineMetres;
   } else if (options.has("baseline")) {
     capture.baseline = options.positive("baseline");
+    if (capture.baseline > 10) throw rig::cli::UsageError("--baseline must be in (0, 10] metres");
   } else {
     throw rig::cli::UsageError("--baseline is required without --calib");
   }
