@@ -37,6 +37,10 @@ struct CameraControls {
   std::optional<int> whiteBalanceKelvin;
 };
 
+// `into` with every field that `changes` sets replaced, the others kept (as a camera applies a
+// partial control set).
+void applyControlChanges(CameraControls& into, const CameraControls& changes);
+
 struct CameraEvent {
   enum class Kind { Unplugged, Replugged, FramesDropped, CorruptFrame };
   Kind kind = Kind::Unplugged;

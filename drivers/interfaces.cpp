@@ -9,6 +9,14 @@
 
 namespace rig::drivers {
 
+void applyControlChanges(CameraControls& into, const CameraControls& changes) {
+  if (changes.autoExposure) into.autoExposure = changes.autoExposure;
+  if (changes.exposureTime100us) into.exposureTime100us = changes.exposureTime100us;
+  if (changes.gain) into.gain = changes.gain;
+  if (changes.autoWhiteBalance) into.autoWhiteBalance = changes.autoWhiteBalance;
+  if (changes.whiteBalanceKelvin) into.whiteBalanceKelvin = changes.whiteBalanceKelvin;
+}
+
 const char* cameraEventName(CameraEvent::Kind kind) {
   switch (kind) {
     case CameraEvent::Kind::Unplugged:

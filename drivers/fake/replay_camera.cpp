@@ -205,10 +205,8 @@ CameraControls ReplayCamera::recordedControlsAt(int64_t monotonicNs) const {
   CameraControls controls;
   if (const RecordedCamera* camera = recording_->camera(cameraId_)) controls = camera->controls;
   for (const RecordedControlChange& change : recording_->controlChanges) {
-    if (change.camera != cameraId_ || change.monotonicNs > monotonicNs) continue;
-    if (change.controls.autoExposure) controls.autoExposure = change.controls.autoExposure;
-    if (change.controls.exposureTime100us) {
-      controls.exposureTime100us = change.controls.exposureTime100us;
+    if (change.camera == cameraId_ && change.monotonicNs <= monotonicNs) {
+      applyControlChanges(controls, change.controls);
     }
   }
   return controls;
@@ -217,11 +215,7 @@ CameraControls ReplayCamera::recordedControlsAt(int64_t monotonicNs) const {
 int ReplayCamera::setControls(const CameraControls& controls) {
   if (!open_) return unplugged_ ? -ENODEV : -EBADF;
   const int exposureBefore = manualExposure(controls_);
-  if (controls.autoExposure) controls_.autoExposure = controls.autoExposure;
-  if (controls.exposureTime100us) controls_.exposureTime100us = controls.exposureTime100us;
-  if (controls.gain) controls_.gain = controls.gain;
-  if (controls.autoWhiteBalance) controls_.autoWhiteBalance = controls.autoWhiteBalance;
-  if (controls.whiteBalanceKelvin) controls_.whiteBalanceKelvin = controls.whiteBalanceKelvin;
+  applyControlChanges(controls_, controls);
   if (manualExposure(controls_) != exposureBefore) {
     exposureBefore_ = exposureBefore;
     exposureFromFrame_ = next_ + 1;

@@ -56,7 +56,7 @@ class ReplayCamera final : public Camera {
 
  private:
   void pushEvent(CameraEvent::Kind kind, uint64_t count = 0);
-  // The exposure controls in force when the recording took a frame at monotonicNs.
+  // The controls in force when the recording took a frame at monotonicNs.
   CameraControls recordedControlsAt(int64_t monotonicNs) const;
 
   std::shared_ptr<const Recording> recording_;

@@ -140,14 +140,8 @@ void CameraStream::applyPending() {
     applyDone_ = applyRequests_;
     appliedNs_ = lastFrameNs_ + 1;
     controls_ = readBack;
-    if (result == 0 && keep) {
-      // Field by field: a later change of the exposure alone keeps the locked white balance.
-      if (controls.autoExposure) locked_.autoExposure = controls.autoExposure;
-      if (controls.exposureTime100us) locked_.exposureTime100us = controls.exposureTime100us;
-      if (controls.gain) locked_.gain = controls.gain;
-      if (controls.autoWhiteBalance) locked_.autoWhiteBalance = controls.autoWhiteBalance;
-      if (controls.whiteBalanceKelvin) locked_.whiteBalanceKelvin = controls.whiteBalanceKelvin;
-    }
+    // Field by field: a later change of the exposure alone keeps the locked white balance.
+    if (result == 0 && keep) drivers::applyControlChanges(locked_, controls);
   }
   changed_.notify_all();
 }

@@ -472,24 +472,31 @@ void writeRigFor(const std::string& path, const std::string& topSerial,
   rig::calibration::writeRigFile(path, rig);
 }
 
-// A calibration made for other cameras (a camera swapped since) is not applied: the pair is
-// kept raw with the reason instead of being stitched with another camera's lens model.
-TEST(Rigd, ARigFileForOtherCamerasIsNotApplied) {
-  TempDir dir("other_cameras");
+// One press replayed with a rig.yaml (writeRigFor) naming these serials; the stored captures.
+std::vector<rig::storage::CaptureInfo> replayOnePressWithRigFile(const TempDir& dir,
+                                                                 const std::string& topSerial,
+                                                                 const std::string& bottomSerial) {
   RecordingSpec spec;
   spec.frames = 30;
   spec.pressesAtMs = {700};
   rig::testing::writeRecording(dir / "rec", spec);
   auto config = rig::testing::testConfig(dir.path());
   config.calibration = dir / "rig.yaml";
-  writeRigFor(config.calibration, "OTHER-TOP", "TEST-bottom");
+  writeRigFor(config.calibration, topSerial, bottomSerial);
   ReplayRigOptions ro;
   ro.speed = 2;
   ReplayRig rig(dir / "rec", ro);
   LogCapture log;
   Daemon* d = nullptr;
-  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
-  const auto captures = storedCaptures(config.storage);
+  EXPECT_EQ(replay(config, rig, d), 0) << d->startError();
+  return storedCaptures(config.storage);
+}
+
+// A calibration made for other cameras (a camera swapped since) is not applied: the pair is
+// kept raw with the reason instead of being stitched with another camera's lens model.
+TEST(Rigd, ARigFileForOtherCamerasIsNotApplied) {
+  TempDir dir("other_cameras");
+  const auto captures = replayOnePressWithRigFile(dir, "OTHER-TOP", "TEST-bottom");
   ASSERT_EQ(captures.size(), 1u);
   const std::string error = captures[0].manifest["processing"].value("error", std::string());
   EXPECT_NE(error.find("calibrates top camera OTHER-TOP, this pair was taken with TEST-top"),
@@ -502,20 +509,7 @@ TEST(Rigd, ARigFileForOtherCamerasIsNotApplied) {
 // The same rig.yaml for these cameras: the frames are stitched with it and processed.
 TEST(Rigd, ARigFileForTheseCamerasStitchesAndProcesses) {
   TempDir dir("these_cameras");
-  RecordingSpec spec;
-  spec.frames = 30;
-  spec.pressesAtMs = {700};
-  rig::testing::writeRecording(dir / "rec", spec);
-  auto config = rig::testing::testConfig(dir.path());
-  config.calibration = dir / "rig.yaml";
-  writeRigFor(config.calibration, "TEST-top", "TEST-bottom");
-  ReplayRigOptions ro;
-  ro.speed = 2;
-  ReplayRig rig(dir / "rec", ro);
-  LogCapture log;
-  Daemon* d = nullptr;
-  ASSERT_EQ(replay(config, rig, d), 0) << d->startError();
-  const auto captures = storedCaptures(config.storage);
+  const auto captures = replayOnePressWithRigFile(dir, "TEST-top", "TEST-bottom");
   ASSERT_EQ(captures.size(), 1u);
   const auto& processing = captures[0].manifest["processing"];
   EXPECT_FALSE(processing.contains("error")) << processing.dump();
