@@ -139,11 +139,45 @@ bool isPngOrJpeg(const std::string& path) {
   return in.gcount() >= 3 && head[0] == 0xff && head[1] == 0xd8 && head[2] == 0xff;
 }
 
+bool hasPngSignature(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[8] = {};
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  return in.gcount() == 8 && std::equal(head, head + 8, png);
+}
+
+// Walks a PNG's chunks (length, type, data, CRC) up to IEND without decoding them. libpng prints
+// its own "Read Error" line before failing on a truncated file; this refuses it first, with one
+// message naming the file.
+void requireCompletePng(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  std::streamoff at = 8;  // past the signature
+  bool first = true;
+  while (true) {
+    unsigned char header[8] = {};
+    in.seekg(at);
+    in.read(reinterpret_cast<char*>(header), sizeof header);
+    if (in.gcount() != 8) throw Error(path + ": truncated PNG (it ends before its IEND chunk)");
+    const uint32_t length = (uint32_t(header[0]) << 24) | (uint32_t(header[1]) << 16) |
+                            (uint32_t(header[2]) << 8) | uint32_t(header[3]);
+    const std::string type(reinterpret_cast<const char*>(header + 4), 4);
+    if (first && type != "IHDR") throw Error(path + ": damaged PNG (its first chunk is not IHDR)");
+    if (length > 0x7fffffffu) throw Error(path + ": damaged PNG (a chunk length over 2^31)");
+    at += 12 + static_cast<std::streamoff>(length);  // length, type, data, CRC
+    if (at > size) throw Error(path + ": truncated PNG (its " + type + " chunk is cut off)");
+    if (type == "IEND") return;
+    first = false;
+  }
+}
+
 }  // namespace
 
 cv::Mat readPng(const std::string& path, bool grey) {
   requireReadableFile(path);
   if (!isPngOrJpeg(path)) throw Error(path + ": not a PNG or JPEG image");
+  if (hasPngSignature(path)) requireCompletePng(path);
   cv::Mat raw = cv::imread(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
   if (raw.empty()) throw Error(path + ": not a readable image file");
   if (grey) return raw;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "pipeline/core/atomic_file.h"
 #include "pipeline/core/error.h"
@@ -111,6 +112,31 @@ TEST_F(ImageIo, MissingAndCorruptFilesNameTheFile) {
   EXPECT_THROW(readExr(path("bad.exr")), Error);
   std::ofstream(path("bad.png")) << "not a png";
   EXPECT_THROW(readPng(path("bad.png")), Error);
+}
+
+// A PNG cut short (a copy interrupted, a card pulled) is refused with one message naming the
+// file, before libpng would print its own line; a complete one still reads.
+TEST_F(ImageIo, TruncatedPngIsRefusedByName) {
+  cv::Mat image(64, 128, CV_8UC3);
+  cv::randu(image, 0, 256);
+  writePng(path("whole.png"), image);
+  std::ifstream in(path("whole.png"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const size_t keep : {bytes.size() / 2, bytes.size() - 4, size_t(20)}) {
+    std::ofstream(path("cut.png"), std::ios::binary) << bytes.substr(0, keep);
+    try {
+      readPng(path("cut.png"));
+      FAIL() << "a PNG cut to " << keep << " of " << bytes.size() << " bytes was read";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("cut.png: truncated PNG"), std::string::npos)
+          << e.what();
+    }
+  }
+  std::string renamed = bytes;
+  renamed.replace(12, 4, "tEXt");  // the first chunk is no longer IHDR
+  std::ofstream(path("first.png"), std::ios::binary) << renamed;
+  EXPECT_THROW(readPng(path("first.png")), Error);
+  EXPECT_TRUE(bitEqual(readPng(path("whole.png")), image));
 }
 
 TEST_F(ImageIo, FailedWriteLeavesNothingBehind) {
