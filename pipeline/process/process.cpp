@@ -22,6 +22,7 @@
 #include "pipeline/rnnet/model.h"
 #include "pipeline/rnnet/run_mirrored.h"
 #include "pipeline/rnnet/run_scaled.h"
+#include "pipeline/shading/floor_reflection.h"
 
 namespace rig::process {
 
@@ -112,6 +113,20 @@ cv::Mat reflectanceFromShading(const cv::Mat& image, const cv::Mat& shading) {
   return ratio;
 }
 
+// hdr scaled per pixel and channel by after / before (where before > 0): an edit made on the
+// 8-bit top's linear values carried over to the HDR top.
+cv::Mat scaledLike(const cv::Mat& hdr, const cv::Mat& before, const cv::Mat& after) {
+  cv::Mat out = hdr.clone();
+  out.forEach<cv::Vec3f>([&](cv::Vec3f& value, const int* at) {
+    const cv::Vec3f b = before.at<cv::Vec3f>(at[0], at[1]);
+    const cv::Vec3f a = after.at<cv::Vec3f>(at[0], at[1]);
+    for (int c = 0; c < 3; ++c) {
+      if (b[c] > 0.f) value[c] *= a[c] / b[c];
+    }
+  });
+  return out;
+}
+
 // A horizontal unit vector perpendicular to the direction of p, for placing a second sphere.
 Eigen::Vector3d sideways(const Eigen::Vector3d& p) {
   Eigen::Vector3d side = Eigen::Vector3d::UnitY().cross(p);
@@ -180,13 +195,37 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   const std::vector<Eigen::Vector3d> points =
       options.probes.empty() ? automaticProbes(result.depth.depth) : options.probes;
   for (const Eigen::Vector3d& point : points) light.requireProbePoint(point, 0.05);
+
+  // A glossy floor's mirror image of the room is taken out of the image before reflectance is
+  // estimated (the light keeps it: it is light leaving the floor). The floor is found from the
+  // depth's own normals, since RN-Net's come after this.
+  cv::Mat diffuseTop = capture.top;
+  result.diffuseLinear = result.topLinear;
+  if (options.floorReflection.strength > 0.f) {
+    shading::FloorReflectionOptions reflectionOptions = options.floorReflection;
+    reflectionOptions.threads = options.threads;
+    // Estimated on the 8-bit top (what the net sees), also when a linear HDR top is given.
+    const cv::Mat top8Linear =
+        capture.topLinear.empty() ? result.topLinear : srgbToLinear(capture.top);
+    result.floorReflection = shading::estimateFloorReflection(
+        top8Linear, srgbToLinear(capture.bottom), capture.baseline, result.depth.depth,
+        normalsFromDepth(result.depth.depth), reflectionOptions);
+    if (!result.floorReflection.reflection.empty()) {
+      const cv::Mat diffuse8Linear =
+          shading::removeReflection(top8Linear, result.floorReflection.reflection);
+      if (options.floorReflectionForNet) diffuseTop = linearToSrgb8(diffuse8Linear);
+      result.diffuseLinear = capture.topLinear.empty()
+                                 ? diffuse8Linear
+                                 : scaledLike(result.topLinear, top8Linear, diffuse8Linear);
+    }
+  }
   end("envlight");
 
   begin("rnnet");
   cv::Mat rnnetReflectance;
   if (model) {
     cv::Mat srgb;
-    capture.top.convertTo(srgb, CV_32FC3, 1.0 / 255.0);
+    diffuseTop.convertTo(srgb, CV_32FC3, 1.0 / 255.0);
     rnnet::RunOptions run;
     run.threads = options.threads;
     const auto runNet = [&](const rnnet::RunOptions& runOptions) {
@@ -208,7 +247,7 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     rnnetReflectance = prediction.reflectance;
     // The 8-bit top (what srgb was made from) linearises by table.
     rnnetReflectance = rnnet::transferImageDetail(
-        rnnetReflectance, capture.top, rnnet::effectiveRunHeight(options.netHeight, srgb.rows),
+        rnnetReflectance, diffuseTop, rnnet::effectiveRunHeight(options.netHeight, srgb.rows),
         options.netDetail);
     result.normalSource = model->isInt8() ? "rnnet int8" : "rnnet float";
   } else {
@@ -233,10 +272,10 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   result.shadingInitial = shading::shadingMap(result.topLinear, result.depth.depth, result.normal,
                                               shadingOptions, &result.shadingStats);
   if (rnnetReflectance.empty() || options.coarse == ProcessOptions::CoarseReflectance::Shading) {
-    result.reflectanceCoarse = reflectanceFromShading(result.topLinear, result.shadingInitial);
+    result.reflectanceCoarse = reflectanceFromShading(result.diffuseLinear, result.shadingInitial);
   } else if (options.coarse == ProcessOptions::CoarseReflectance::Blend) {
     // The net's shape is scale-free in sMSE: bring it to the image/shading ratio's level first.
-    const cv::Mat fromShading = reflectanceFromShading(result.topLinear, result.shadingInitial);
+    const cv::Mat fromShading = reflectanceFromShading(result.diffuseLinear, result.shadingInitial);
     cv::Mat blend;
     cv::sqrt(fromShading.mul(rnnetReflectance), blend);
     result.reflectanceCoarse = blend;
@@ -252,7 +291,7 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     refineOptions.unexplainedWhere = floorMask(result.normal);
   }
   refine::RefineResult refined = refine::refineIntrinsics(
-      result.topLinear, result.reflectanceCoarse, result.shadingInitial, refineOptions);
+      result.diffuseLinear, result.reflectanceCoarse, result.shadingInitial, refineOptions);
   result.reflectanceRefined = refined.reflectance;
   result.shadingRefined = refined.shading;
   result.refineEnergy = refined.energy;

@@ -11,6 +11,7 @@
 #include "pipeline/depth/depth_estimation.h"
 #include "pipeline/normals/manhattan.h"
 #include "pipeline/refine/refine.h"
+#include "pipeline/shading/floor_reflection.h"
 #include "pipeline/shading/shading_map.h"
 
 namespace rig::rnnet {
@@ -46,9 +47,24 @@ inline refine::RefineOptions pipelineRefineOptions() {
   return options;
 }
 
+// Off: measured on 30 held-out rig synth rooms, 0.999 of off with the default edge margin and
+// 1.009 without one. RN-Net already discounts the reflections it was trained with, and taking
+// them out again makes those floors too dark (pipeline/shading/README.md).
+inline shading::FloorReflectionOptions pipelineFloorReflectionOptions() {
+  shading::FloorReflectionOptions options;
+  options.strength = 0.f;
+  return options;
+}
+
 struct ProcessOptions {
   depth::DepthOptions depth;
   shading::ShadingOptions shading;
+  // The floor's mirror image of the room, taken out of the image before RN-Net, the coarse
+  // reflectance and the refinement (pipeline/shading/floor_reflection.h); strength 0 = off.
+  shading::FloorReflectionOptions floorReflection = pipelineFloorReflectionOptions();
+  // Whether RN-Net (and its detail transfer) also sees the image without the reflection, or
+  // only the refinement does (the net was trained on images with their reflections).
+  bool floorReflectionForNet = true;
   refine::RefineOptions refine = pipelineRefineOptions();
   // Snap the normals (RN-Net's, or the depth's without a model) onto the room's floor/ceiling
   // and wall axes where the image agrees (pipeline/normals/manhattan.h).
@@ -105,7 +121,9 @@ struct ProbeResult {
 
 struct ProcessResult {
   depth::DepthResult depth;
-  cv::Mat topLinear;           // CV_32FC3, the light and the refinement's image
+  cv::Mat topLinear;      // CV_32FC3, the light
+  cv::Mat diffuseLinear;  // topLinear without the floor's reflection: the refinement's image
+  shading::FloorReflection floorReflection;  // empty reflection when off or none was found
   cv::Mat normal;              // CV_32FC3 unit normals (RN-Net, or from depth without a model)
   cv::Mat reflectanceCoarse;   // CV_32FC3 linear [0, 1]
   cv::Mat shadingInitial;      // CV_32FC3 from the near-field light

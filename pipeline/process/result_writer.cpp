@@ -67,6 +67,9 @@ nlohmann::json qualityIndicators(const ProcessResult& result) {
   q["manhattan_snapped_share"] = result.manhattanShare;
   q["shading_probes"] = result.shadingStats.probes;
   q["shading_fallback_pixels"] = result.shadingStats.fallbackPixels;
+  q["floor_height_m"] = result.floorReflection.floorHeight;
+  q["floor_reflection_gain"] = result.floorReflection.gain;
+  q["floor_reflection_share"] = result.floorReflection.reflectedShare;
   if (!result.refineEnergy.empty()) {
     q["refine_energy_start"] = result.refineEnergy.front();
     q["refine_energy_end"] = result.refineEnergy.back();
@@ -164,6 +167,9 @@ std::vector<Output> outputsOf(const ProcessResult& result, const Previews& previ
   };
   for (size_t i = 0; i < result.probes.size(); ++i) {
     outputs.push_back({"light_" + std::to_string(i) + ".exr", exr(result.probes[i].map)});
+  }
+  if (!result.floorReflection.reflection.empty()) {
+    outputs.push_back({"floor_reflection.exr", denseExr(result.floorReflection.reflection)});
   }
   outputs.push_back({"depth.exr", exr(result.depth.depth)});
   outputs.push_back({"confidence.exr", exr(result.depth.confidence)});

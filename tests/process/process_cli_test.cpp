@@ -214,6 +214,11 @@ TEST_F(ProcessCli, BadInputGivesOneLineAndNoFolder) {
   run = runRig("process " + pairArgs() +
                " --refine-unexplained 2 --refine-unexplained-on walls --out " + out.string());
   EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "walls"));
+  run = runRig("process " + pairArgs() + " --floor-reflection -1 --out " + out.string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--floor-reflection"));
+  run = runRig("process " + pairArgs() + " --floor-reflection 1 --floor-reflection-for net --out " +
+               out.string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 2, "--floor-reflection-for"));
   run = runRig("process --top " + room("nope.png") + " --bottom " + room("bottom.png") +
                " --baseline 0.2 --model none --out " + out.string());
   EXPECT_TRUE(rig::testing::isOneLineRefusal(run, 1, "nope.png"));

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
 #include "tests/support/rendered_room.h"
 #include "tools/eval/metrics.h"
@@ -105,6 +106,8 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   options.netDetail = 0.5;
   options.refine.pull = 3.f;
   options.unexplainedWhere = ProcessOptions::UnexplainedWhere::Everywhere;
+  options.floorReflection.strength = 0.5f;
+  options.floorReflectionForNet = false;
   const nlohmann::json changed = processParameters(options, 512);
   EXPECT_EQ(changed["matcher"], "sgbm");
   EXPECT_EQ(changed["map_height"], 128);
@@ -116,6 +119,53 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   EXPECT_EQ(changed["net"]["detail"], 0.5);
   EXPECT_EQ(changed["refine"]["pull"], 3.0);
   EXPECT_EQ(changed["refine"]["unexplained_on"], "all");
+  EXPECT_EQ(defaults["floor_reflection"]["strength"], 0.0);
+  EXPECT_EQ(changed["floor_reflection"]["strength"], 0.5);
+  EXPECT_EQ(defaults["floor_reflection"]["for"], "all");
+  EXPECT_EQ(changed["floor_reflection"]["for"], "refine");
+}
+
+// With the floor's reflection taken out, a varnished dark floor's reflectance comes out darker
+// (closer to its paint) and nothing else changes; the image the light uses keeps it.
+TEST(ProcessFloorReflection, DarkensAGlossyFloorOnly) {
+  synth::SynthOptions room;
+  room.seed = 9004;
+  room.width = 512;
+  room.height = 256;
+  room.supersample = 1;
+  room.specular = true;
+  room.darkFloor = true;
+  const synth::SynthResult rendered = synth::synthesize(room);
+  Capture capture;
+  capture.top = linearToSrgb8(rendered.top.radiance, static_cast<float>(rendered.exposure));
+  capture.bottom = linearToSrgb8(rendered.bottom.radiance, static_cast<float>(rendered.exposure));
+  capture.depth = rendered.top.depth;  // the estimator, not the stereo, is under test
+  ProcessOptions options;
+  options.probes = {Eigen::Vector3d(0, 0, 0.5)};
+  const ProcessResult plain = processCapture(capture, nullptr, options);
+  EXPECT_TRUE(plain.floorReflection.reflection.empty()) << "off by default";
+  options.floorReflection.strength = 1.f;
+  const ProcessResult removed = processCapture(capture, nullptr, options);
+  ASSERT_FALSE(removed.floorReflection.reflection.empty());
+  EXPECT_GT(removed.floorReflection.gain, 0);
+  EXPECT_EQ(cv::norm(removed.topLinear, plain.topLinear, cv::NORM_INF), 0) << "the light keeps it";
+  const cv::Mat& floor = removed.floorReflection.floor;
+  const cv::Mat truth = rendered.top.reflectance;
+  // Reflectance is scale-free: compare the floor's mean against the rest of the room's.
+  auto floorToRest = [&](const cv::Mat& r) {
+    return cv::mean(r, floor)[1] / cv::mean(r, ~floor)[1];
+  };
+  const double truthRatio = floorToRest(truth);
+  const double plainRatio = floorToRest(plain.reflectanceRefined);
+  const double removedRatio = floorToRest(removed.reflectanceRefined);
+  std::printf("floor / rest reflectance: truth %.3f, plain %.3f, reflection removed %.3f\n",
+              truthRatio, plainRatio, removedRatio);
+  EXPECT_LT(removedRatio, plainRatio);
+  EXPECT_LT(std::fabs(removedRatio - truthRatio), std::fabs(plainRatio - truthRatio));
+  cv::Mat outside;
+  cv::absdiff(removed.diffuseLinear, plain.diffuseLinear, outside);
+  outside.setTo(cv::Scalar::all(0), floor);
+  EXPECT_EQ(cv::norm(outside, cv::NORM_INF), 0) << "only the floor's image changes";
 }
 
 }  // namespace

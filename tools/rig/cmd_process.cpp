@@ -68,7 +68,8 @@ int runProcess(int argc, char** argv) {
       "and mirror/diffuse sphere inserts at probe points. Writes into DIR (assembled in "
       "DIR.partial, renamed when complete): depth.exr/png, confidence.exr, points.ply, "
       "normal.exr/png, reflectance.exr/png (coarse), reflectance_refined.exr/png, "
-      "shading_initial.exr, shading.exr/png (refined), light_<i>.exr/png, insert_<i>.png, "
+      "shading_initial.exr, shading.exr/png (refined), floor_reflection.exr (when taken out), "
+      "light_<i>.exr/png, insert_<i>.png, "
       "preview.png (contact sheet of everything) and manifest.json (inputs and checksums, "
       "parameters, software version, seconds per stage, quality indicators).");
   options.required("top", "PNG", "top camera equirect, 8-bit sRGB (the reference camera)")
@@ -101,6 +102,19 @@ int runProcess(int argc, char** argv) {
              "put the full-size image's detail back into the net's enlarged reflectance, "
              "(image / image at the net's size)^A; 0 = plain enlargement",
              shortNumber(rig::process::ProcessOptions().netDetail))
+      .value("floor-reflection", "K",
+             "take the glossy floor's mirror image of the room out of the image before "
+             "reflectance (K x the fitted strength; 0 = off)",
+             shortNumber(rig::process::ProcessOptions().floorReflection.strength))
+      .value("floor-reflection-blur", "PX", "blur of the floor's mirror image, pixels at 512 rows",
+             shortNumber(rig::process::ProcessOptions().floorReflection.blurPixels))
+      .value("floor-reflection-for", "all|refine",
+             "who sees the image without the floor's reflection: RN-Net and the refinement, or "
+             "only the refinement",
+             "all")
+      .value("floor-reflection-margin", "PX",
+             "the floor reflection's fit skips pixels this close to the floor's edge (at 512 rows)",
+             shortNumber(rig::process::ProcessOptions().floorReflection.edgeMarginPixels))
       .value("depth", "EXR", "known depth (e.g. ground truth) instead of stereo, for experiments")
       .value("normals", "EXR|PNG",
              "known normals (EXR xyz or the lrg360 PNG code) instead of estimated, for experiments")
@@ -203,6 +217,24 @@ int runProcess(int argc, char** argv) {
   if (!(netDetail >= 0.0 && netDetail <= 2.0))
     throw rig::cli::UsageError("--net-detail must be 0..2");
   settings.netDetail = netDetail;
+  const double floorReflection = options.number("floor-reflection");
+  if (!(floorReflection >= 0.0 && floorReflection <= 4.0))
+    throw rig::cli::UsageError("--floor-reflection must be 0..4");
+  settings.floorReflection.strength = static_cast<float>(floorReflection);
+  const double floorBlur = options.number("floor-reflection-blur");
+  if (!(floorBlur >= 0.0 && floorBlur <= 64.0))
+    throw rig::cli::UsageError("--floor-reflection-blur must be 0..64 pixels");
+  settings.floorReflection.blurPixels = static_cast<float>(floorBlur);
+  const std::string floorFor = options.text("floor-reflection-for");
+  if (floorFor != "all" && floorFor != "refine") {
+    throw rig::cli::UsageError("--floor-reflection-for: '" + floorFor +
+                               "' is neither all nor refine");
+  }
+  settings.floorReflectionForNet = floorFor == "all";
+  const double floorMargin = options.number("floor-reflection-margin");
+  if (!(floorMargin >= 0.0 && floorMargin <= 64.0))
+    throw rig::cli::UsageError("--floor-reflection-margin must be 0..64 pixels");
+  settings.floorReflection.edgeMarginPixels = static_cast<float>(floorMargin);
   settings.netHeight = static_cast<int>(options.integer("net-height"));
   if (settings.netHeight < 0 || settings.netHeight > 8192) {
     throw rig::cli::UsageError("--net-height must be 0..8192");
