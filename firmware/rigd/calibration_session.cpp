@@ -65,7 +65,8 @@ int CalibrationSession::addShot(const cv::Mat& topRgb, const cv::Mat& bottomRgb)
 }
 
 std::string CalibrationSession::solveAndInstall(const std::string& rigBinary,
-                                                const std::string& target, double timeoutSeconds) {
+                                                const std::string& target, double timeoutSeconds,
+                                                const std::atomic<bool>* cancel) {
   if (shots_ == 0) throw rig::Error("calibration: no checkerboard pair was captured");
   const std::string fresh = target + ".new";
   std::error_code ec;
@@ -101,11 +102,13 @@ std::string CalibrationSession::solveAndInstall(const std::string& rigBinary,
                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                             std::chrono::duration<double>(timeoutSeconds));
   bool timedOut = false;
+  bool cancelled = false;
   for (;;) {
     const pid_t done = ::waitpid(child, &status, WNOHANG);
     if (done == child || (done < 0 && errno != EINTR)) break;
-    if (std::chrono::steady_clock::now() >= deadline) {
-      timedOut = true;
+    cancelled = cancel && cancel->load();
+    if (cancelled || std::chrono::steady_clock::now() >= deadline) {
+      timedOut = !cancelled;
       ::kill(child, SIGTERM);
       bool ended = false;
       for (int i = 0; i < 40 && !ended; ++i) {  // 2 s to end on its own
@@ -120,6 +123,11 @@ std::string CalibrationSession::solveAndInstall(const std::string& rigBinary,
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (cancelled) {
+    std::filesystem::remove(fresh, ec);
+    throw rig::Error("calibration stopped unsolved: rigd is stopping (the shots are kept in " +
+                     folder_ + ")");
   }
   if (timedOut) {
     std::filesystem::remove(fresh, ec);

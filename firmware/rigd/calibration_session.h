@@ -3,6 +3,7 @@
 // the daemon down), installing rig.yaml atomically only when the quality gate passes.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <utility>
 
@@ -43,9 +44,11 @@ class CalibrationSession {
   // succeeds (its quality gate passed) the previous TARGET is kept as TARGET.previous and the
   // new one renamed over TARGET. Throws rig::Error with the solver's last output line. A solver
   // still running after timeoutSeconds is stopped (SIGTERM, then SIGKILL) and refused, so a
-  // runaway one cannot keep the rig "solving" for ever.
+  // runaway one cannot keep the rig "solving" for ever. When `cancel` becomes true (rigd is
+  // stopping) the solver is stopped the same way and the solve refused; the shots stay.
   std::string solveAndInstall(const std::string& rigBinary, const std::string& target,
-                              double timeoutSeconds = 900);
+                              double timeoutSeconds = 900,
+                              const std::atomic<bool>* cancel = nullptr);
 
  private:
   std::string folder_;

@@ -684,7 +684,7 @@ void Daemon::Impl::runCalibration() {
   const std::string rig = findRigBinary();
   captureWorker.submit([this, target, rig] {
     try {
-      const std::string installed = calibration.solveAndInstall(rig, target);
+      const std::string installed = calibration.solveAndInstall(rig, target, 900, &stopping);
       queue.post([this, installed] {
         info("calibration", "installed " + installed + " (previous kept as .previous)");
         if (calibrationClient) {

@@ -5,10 +5,12 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include <opencv2/core.hpp>
 
@@ -65,6 +67,37 @@ TEST_F(CalibrationSolve, ARunawaySolverIsStoppedAtTheDeadline) {
   EXPECT_FALSE(fs::exists(target));
   EXPECT_FALSE(fs::exists(target + ".new"));
   pthread_sigmask(SIG_SETMASK, &before, nullptr);
+}
+
+// rigd stopping (SIGTERM, `systemctl stop`) during a solve stops the solver at once instead of
+// waiting up to the 15-minute limit; the solve is refused, the shots stay for a later solve.
+TEST_F(CalibrationSolve, StoppingTheDaemonStopsTheSolverAndKeepsTheShots) {
+  CalibrationSession session((root_ / "shots").string(), BoardSpec{});
+  session.begin();
+  session.addShot(cv::Mat(8, 16, CV_8UC3, cv::Scalar::all(90)),
+                  cv::Mat(8, 16, CV_8UC3, cv::Scalar::all(90)));
+  const std::string target = (root_ / "etc" / "rig.yaml").string();
+  std::atomic<bool> stopping{false};
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    stopping = true;
+  });
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    session.solveAndInstall(solver("echo solving; exec sleep 60"), target, 900.0, &stopping);
+    FAIL() << "a stopped solve was accepted";
+  } catch (const rig::Error& error) {
+    EXPECT_NE(std::string(error.what()).find("stopped unsolved"), std::string::npos)
+        << error.what();
+  }
+  stopper.join();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 3.0);
+  EXPECT_FALSE(fs::exists(target));
+  EXPECT_FALSE(fs::exists(target + ".new"));
+  EXPECT_TRUE(fs::exists(root_ / "shots" / "top_00.png"));
+  EXPECT_TRUE(fs::exists(root_ / "shots" / "bottom_00.png"));
 }
 
 TEST_F(CalibrationSolve, ASolverThatFailsIsRefusedWithItsLastLine) {
