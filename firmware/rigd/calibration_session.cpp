@@ -107,6 +107,11 @@ std::string CalibrationSession::solveAndInstall(const std::string& rigBinary,
     const pid_t done = ::waitpid(child, &status, WNOHANG);
     if (done == child || (done < 0 && errno != EINTR)) break;
     cancelled = cancel && cancel->load();
+    // A solver that finished just as the stop came is not thrown away.
+    if (cancelled && ::waitpid(child, &status, WNOHANG) == child) {
+      cancelled = false;
+      break;
+    }
     if (cancelled || std::chrono::steady_clock::now() >= deadline) {
       timedOut = !cancelled;
       ::kill(child, SIGTERM);

@@ -695,6 +695,11 @@ void Daemon::Impl::runCalibration() {
       });
     } catch (const std::exception& e) {
       const std::string why = e.what();
+      if (stopping) {
+        // The loop has ended and will not run the queue again: say it here.
+        fail("calibration", why);
+        return;
+      }
       queue.post([this, why] {
         fail("calibration", why);
         if (calibrationClient) control.reply(*calibrationClient, {{"ok", false}, {"error", why}});

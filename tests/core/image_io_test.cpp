@@ -135,8 +135,16 @@ TEST_F(ImageIo, TruncatedPngIsRefusedByName) {
   std::string renamed = bytes;
   renamed.replace(12, 4, "tEXt");  // the first chunk is no longer IHDR
   std::ofstream(path("first.png"), std::ios::binary) << renamed;
-  EXPECT_THROW(readPng(path("first.png")), Error);
+  try {
+    readPng(path("first.png"));
+    FAIL() << "a PNG not starting with IHDR was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("first chunk is not IHDR"), std::string::npos) << e.what();
+  }
   EXPECT_TRUE(bitEqual(readPng(path("whole.png")), image));
+  // Bytes after IEND (some tools append them) do not make a complete PNG incomplete.
+  std::ofstream(path("trailing.png"), std::ios::binary) << bytes << "trailing bytes";
+  EXPECT_TRUE(bitEqual(readPng(path("trailing.png")), image));
 }
 
 TEST_F(ImageIo, FailedWriteLeavesNothingBehind) {

@@ -84,7 +84,9 @@ TEST_F(CalibrationSolve, StoppingTheDaemonStopsTheSolverAndKeepsTheShots) {
   });
   const auto start = std::chrono::steady_clock::now();
   try {
-    session.solveAndInstall(solver("echo solving; exec sleep 60"), target, 900.0, &stopping);
+    // A solver that ignores SIGTERM: the stop has to end it with SIGKILL after the grace.
+    session.solveAndInstall(solver("trap '' TERM; echo solving; while :; do sleep 0.1; done"),
+                            target, 900.0, &stopping);
     FAIL() << "a stopped solve was accepted";
   } catch (const rig::Error& error) {
     EXPECT_NE(std::string(error.what()).find("stopped unsolved"), std::string::npos)
@@ -93,7 +95,8 @@ TEST_F(CalibrationSolve, StoppingTheDaemonStopsTheSolverAndKeepsTheShots) {
   stopper.join();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 3.0);
+  EXPECT_GT(seconds, 2.0) << "SIGTERM was ignored, so the 2 s grace passed";
+  EXPECT_LT(seconds, 4.0);
   EXPECT_FALSE(fs::exists(target));
   EXPECT_FALSE(fs::exists(target + ".new"));
   EXPECT_TRUE(fs::exists(root_ / "shots" / "top_00.png"));
