@@ -198,7 +198,7 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
 
   // A glossy floor's mirror image of the room is taken out of the image before reflectance is
   // estimated (the light keeps it: it is light leaving the floor). The floor is found from the
-  // depth's own normals, since RN-Net's come after this.
+  // depth's own normals, since RN-Net's come after this. Its time counts as the envlight stage's.
   cv::Mat diffuseTop = capture.top;
   result.diffuseLinear = result.topLinear;
   if (options.floorReflection.strength > 0.f) {
@@ -214,9 +214,13 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
       const cv::Mat diffuse8Linear =
           shading::removeReflection(top8Linear, result.floorReflection.reflection);
       if (options.floorReflectionForNet) diffuseTop = linearToSrgb8(diffuse8Linear);
-      result.diffuseLinear = capture.topLinear.empty()
-                                 ? diffuse8Linear
-                                 : scaledLike(result.topLinear, top8Linear, diffuse8Linear);
+      if (!capture.topLinear.empty()) {
+        // Carried over to the HDR top; the reflection recorded is then in its units too.
+        result.diffuseLinear = scaledLike(result.topLinear, top8Linear, diffuse8Linear);
+        result.floorReflection.reflection = result.topLinear - result.diffuseLinear;
+      } else {
+        result.diffuseLinear = diffuse8Linear;
+      }
     }
   }
   end("envlight");

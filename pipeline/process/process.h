@@ -63,7 +63,8 @@ struct ProcessOptions {
   // reflectance and the refinement (pipeline/shading/floor_reflection.h); strength 0 = off.
   shading::FloorReflectionOptions floorReflection = pipelineFloorReflectionOptions();
   // Whether RN-Net (and its detail transfer) also sees the image without the reflection, or
-  // only the refinement does (the net was trained on images with their reflections).
+  // only the refinement and the image / shading start do (the net was trained on images with
+  // their reflections).
   bool floorReflectionForNet = true;
   refine::RefineOptions refine = pipelineRefineOptions();
   // Snap the normals (RN-Net's, or the depth's without a model) onto the room's floor/ceiling

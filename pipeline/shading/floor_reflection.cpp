@@ -137,6 +137,12 @@ float floorMedian(const cv::Mat& image, const cv::Mat& mask) {
   return values[values.size() / 2];
 }
 
+// Sum over the mask's pixels and the channels.
+double maskedSum(const cv::Mat& image, const cv::Mat& mask) {
+  const cv::Scalar mean = cv::mean(image, mask);
+  return (mean[0] + mean[1] + mean[2]) * cv::countNonZero(mask);
+}
+
 // Schlick's approximation of the Fresnel reflectance at incidence cosine c.
 float schlick(float f0, float c) {
   const float m = 1.f - std::clamp(c, 0.f, 1.f);
@@ -158,7 +164,8 @@ cv::Point nearestPixel(const Equirect& grid, const Eigen::Vector3d& direction) {
 // until it passes behind a surface, whose image is what the floor shows `eye` at X. Rays that
 // leave the room reflect nothing.
 cv::Mat traceMirrorImage(const cv::Mat& linear, const cv::Mat& depth, const cv::Mat& floor,
-                         double floorHeight, const Eigen::Vector3d& eye, float f0, int threads) {
+                         double floorHeight, double planeTolerance, const Eigen::Vector3d& eye,
+                         float f0, int threads) {
   const Equirect grid = Equirect::of(depth);
   cv::Mat mirror(depth.size(), CV_32FC3, cv::Scalar::all(0));
   std::vector<float> steps(kMarchSteps);
@@ -179,7 +186,12 @@ cv::Mat traceMirrorImage(const cv::Mat& linear, const cv::Mat& depth, const cv::
         const Eigen::Vector3d q = onFloor + t * mirrored;
         const cv::Point at = nearestPixel(grid, q);
         const float surface = depth.at<float>(at);
-        if (validDepth(surface) && q.norm() >= surface - kHitSlack) {
+        if (!validDepth(surface) || q.norm() < surface - kHitSlack) continue;
+        // At grazing angles the ray can pass behind the floor's own depth one texel away; the
+        // floor does not reflect itself, so the march goes on.
+        const double surfaceHeight = grid.direction(at.x, at.y).y() * surface;
+        if (surfaceHeight > floorHeight - planeTolerance) continue;
+        {
           mirror.at<cv::Vec3f>(v, u) =
               linear.at<cv::Vec3f>(at) * schlick(f0, static_cast<float>(view.y()));
           break;
@@ -228,9 +240,17 @@ cv::Mat blurWithinMask(const cv::Mat& image, const cv::Mat& mask, double sigma) 
     cv::merge(std::vector<cv::Mat>(3, weight), masked);
     return image.mul(masked);
   }
-  cv::Mat blurred, blurredWeight;
-  cv::GaussianBlur(image, blurred, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
-  cv::GaussianBlur(weight, blurredWeight, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+  // The seam runs through the floor behind the rig: the columns wrap, the rows reflect.
+  const int pad = std::min(image.cols, static_cast<int>(std::ceil(4 * sigma)));
+  const cv::Rect inside(pad, 0, image.cols, image.rows);
+  auto wrappedBlur = [&](const cv::Mat& in) {
+    cv::Mat padded, blurredPadded;
+    cv::copyMakeBorder(in, padded, 0, 0, pad, pad, cv::BORDER_WRAP);
+    cv::GaussianBlur(padded, blurredPadded, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+    return blurredPadded(inside).clone();
+  };
+  cv::Mat blurred = wrappedBlur(image);
+  const cv::Mat blurredWeight = wrappedBlur(weight);
   for (int v = 0; v < image.rows; ++v) {
     for (int u = 0; u < image.cols; ++u) {
       const float w = blurredWeight.at<float>(v, u);
@@ -252,7 +272,12 @@ FloorReflection estimateFloorReflection(const cv::Mat& top, const cv::Mat& botto
 
   const cv::Mat heights = upwardPointHeights(depth, normals);
   result.floorHeight = floorHeightOf(heights);
-  if (result.floorHeight <= 0) return result;
+  // A "floor" between or just below the two cameras would be warped and mirrored through
+  // nonsense: it has to lie clearly below the bottom camera.
+  if (result.floorHeight <= baseline + kLowestCameraHeight) {
+    result.floorHeight = 0;
+    return result;
+  }
   cv::Mat distanceFromPlane = cv::abs(heights - result.floorHeight);
   // NaN (not upward-facing) compares false, so those pixels stay off the floor.
   result.floor = distanceFromPlane < options.planeTolerance;
@@ -271,8 +296,9 @@ FloorReflection estimateFloorReflection(const cv::Mat& top, const cv::Mat& botto
   cv::resize(result.floor, smallFloor, traceSize, 0, 0, cv::INTER_NEAREST);
   const double sigma = options.blurPixels * traceRows / 512.0;
   auto mirrorFrom = [&](const Eigen::Vector3d& eye) {
-    const cv::Mat small = traceMirrorImage(smallTop, smallDepth, smallFloor, result.floorHeight,
-                                           eye, options.fresnelF0, options.threads);
+    const cv::Mat small =
+        traceMirrorImage(smallTop, smallDepth, smallFloor, result.floorHeight,
+                         options.planeTolerance, eye, options.fresnelF0, options.threads);
     cv::Mat full;
     cv::resize(blurWithinMask(small, smallFloor, sigma), full, top.size(), 0, 0, cv::INTER_LINEAR);
     return full;
@@ -292,12 +318,13 @@ FloorReflection estimateFloorReflection(const cv::Mat& top, const cv::Mat& botto
   // two cameras see past an object's edge differently (parallax), as they do in its reflection,
   // which would correlate the two differences without any gloss.
   const int margin = static_cast<int>(std::lround(options.edgeMarginPixels * top.rows / 512.0));
-  cv::Mat fitted = result.floor;
+  cv::Mat fitted = result.floor;  // shared, not changed: erode() below writes a new Mat
   if (margin > 0) {
+    fitted = cv::Mat();
     cv::erode(result.floor, fitted,
               cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * margin + 1, 2 * margin + 1)));
   }
-  double dd = 0, dm = 0, imageSum = 0, mirrorSum = 0;
+  double dd = 0, dm = 0;
   for (int v = 0; v < top.rows; ++v) {
     for (int u = 0; u < top.cols; ++u) {
       if (!fitted.at<uint8_t>(v, u)) continue;
@@ -314,11 +341,11 @@ FloorReflection estimateFloorReflection(const cv::Mat& top, const cv::Mat& botto
       for (int c = 0; c < 3; ++c) {
         dd += double(mirrorDifference[c]) * difference[c];
         dm += double(mirrorDifference[c]) * mirrorDifference[c];
-        imageSum += i[c];
-        mirrorSum += mirrorTop.at<cv::Vec3f>(v, u)[c];
       }
     }
   }
+  const double imageSum = maskedSum(top, result.floor);
+  const double mirrorSum = maskedSum(mirrorTop, result.floor);
   if (!(dm > 0) || !(imageSum > 0)) return result;
   const double k = dd / dm;
   if (!(k > 0)) return result;

@@ -1,5 +1,5 @@
-// The mirror image of the room in a glossy floor, estimated from one panorama and its depth, so
-// that it can be taken out of the image before reflectance is estimated.
+// The mirror image of the room in a glossy floor, estimated from the stereo pair and the depth,
+// so that it can be taken out of the image before reflectance is estimated.
 //
 // A varnished or polished floor reflects the room, most strongly at grazing angles (Fresnel).
 // The Lambertian model of the rest of the pipeline (image = reflectance x shading) has no place
@@ -39,17 +39,16 @@ struct FloorReflection {
 // top, bottom: CV_32FC3 linear images of the rectified pair (the bottom camera at (0, baseline,
 // 0)); depth: CV_32F radial metres from the top camera (0 = none); normals: CV_32FC3 unit
 // normals facing the camera (only used to find the floor). The floor is the most common height
-// of upward-facing points more than 0.2 m below the camera. For each floor pixel, and for each
-// camera, the view ray is mirrored in that plane and marched through the depth map until it
-// passes behind a surface, whose top image is what the floor reflects there; it is weighted by
-// Schlick's Fresnel term and blurred within the floor: the mirror images Mt and Mb.
-// The gain k comes from what the two cameras see differently: the floor's diffuse light is the
-// same from both, its reflection is not, so top - bottom (warped onto the top through the floor
-// plane) ~ k (Mt - Mb), by least squares. Unlike a fit of the image itself, this cannot take
-// shading the light model misses, or a rug, for a reflection: checked in python on 10 matte rig
-// synth rooms, |k| < 0.11 (reflected share 0.00); on 5 glossy ones 0.9-4.7 (shares 0.06-0.24).
-// Returns an empty reflection (gain 0) when there is no floor or k <= 0. Throws rig::Error for
-// malformed inputs.
+// of upward-facing points, and must lie at least 0.2 m below the bottom camera. For each floor
+// pixel, and for each camera, the view ray is mirrored in that plane and marched through the depth
+// map until it passes behind a surface, whose top image is what the floor reflects there; it is
+// weighted by Schlick's Fresnel term and blurred within the floor: the mirror images Mt and Mb. The
+// gain k comes from what the two cameras see differently: the floor's diffuse light is the same
+// from both, its reflection is not, so top - bottom (warped onto the top through the floor plane) ~
+// k (Mt - Mb), by least squares. Unlike a fit of the image itself, this cannot take shading the
+// light model misses, or a rug, for a reflection: checked in python on 10 matte rig synth rooms,
+// |k| < 0.11 (reflected share 0.00); on 5 glossy ones 0.9-4.7 (shares 0.06-0.24). Returns an empty
+// reflection (gain 0) when there is no floor or k <= 0. Throws rig::Error for malformed inputs.
 FloorReflection estimateFloorReflection(const cv::Mat& top, const cv::Mat& bottom, double baseline,
                                         const cv::Mat& depth, const cv::Mat& normals,
                                         const FloorReflectionOptions& options = {});

@@ -166,6 +166,18 @@ TEST(ProcessFloorReflection, DarkensAGlossyFloorOnly) {
   cv::absdiff(removed.diffuseLinear, plain.diffuseLinear, outside);
   outside.setTo(cv::Scalar::all(0), floor);
   EXPECT_EQ(cv::norm(outside, cv::NORM_INF), 0) << "only the floor's image changes";
+
+  // With a linear HDR top (twice the 8-bit top's scale here) the gain is the same (it is found
+  // on the 8-bit pair) and the floor loses the same share of its light, in the HDR's units.
+  capture.topLinear = srgbToLinear(capture.top) * 2.0;
+  const ProcessResult hdr = processCapture(capture, nullptr, options);
+  EXPECT_DOUBLE_EQ(hdr.floorReflection.gain, removed.floorReflection.gain);
+  EXPECT_NEAR(cv::mean(hdr.diffuseLinear, floor)[1], 2 * cv::mean(removed.diffuseLinear, floor)[1],
+              1e-4 * cv::mean(hdr.diffuseLinear, floor)[1]);
+  EXPECT_NEAR(cv::mean(hdr.floorReflection.reflection, floor)[1],
+              2 * cv::mean(removed.floorReflection.reflection, floor)[1],
+              1e-2 * cv::mean(hdr.floorReflection.reflection, floor)[1])
+      << "(the HDR one records what was removed: less where the image was darker than it)";
 }
 
 }  // namespace

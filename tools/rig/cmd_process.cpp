@@ -104,13 +104,13 @@ int runProcess(int argc, char** argv) {
              shortNumber(rig::process::ProcessOptions().netDetail))
       .value("floor-reflection", "K",
              "take the glossy floor's mirror image of the room out of the image before "
-             "reflectance (K x the fitted strength; 0 = off)",
+             "reflectance (K x the fitted gain; 0 = off)",
              shortNumber(rig::process::ProcessOptions().floorReflection.strength))
       .value("floor-reflection-blur", "PX", "blur of the floor's mirror image, pixels at 512 rows",
              shortNumber(rig::process::ProcessOptions().floorReflection.blurPixels))
       .value("floor-reflection-for", "all|refine",
              "who sees the image without the floor's reflection: RN-Net and the refinement, or "
-             "only the refinement",
+             "only the refinement (and the image / shading start)",
              "all")
       .value("floor-reflection-margin", "PX",
              "the floor reflection's fit skips pixels this close to the floor's edge (at 512 rows)",
