@@ -47,9 +47,10 @@ inline refine::RefineOptions pipelineRefineOptions() {
   return options;
 }
 
-// Off: measured on 30 held-out rig synth rooms, 0.999 of off with the default edge margin and
-// 1.009 without one. RN-Net already discounts the reflections it was trained with, and taking
-// them out again makes those floors too dark (pipeline/shading/README.md).
+// Off: measured on 30 held-out rig synth rooms, 0.995 of off with the default edge margin and
+// 1.005 without one, then 1.005 on 35 others. RN-Net already discounts the reflections it was
+// trained with, and taking them out again makes those floors too dark
+// (pipeline/shading/README.md).
 inline shading::FloorReflectionOptions pipelineFloorReflectionOptions() {
   shading::FloorReflectionOptions options;
   options.strength = 0.f;
