@@ -27,11 +27,14 @@ synth::SynthResult render(bool specular) {
   return synth::synthesize(options);
 }
 
-// Each room is rendered once for the suite.
+// Each room is rendered once per test process, and only when a test asks for it.
 const synth::SynthResult& renderRoom(bool specular) {
-  static const synth::SynthResult glossy = render(true);
+  if (specular) {
+    static const synth::SynthResult glossy = render(true);
+    return glossy;
+  }
   static const synth::SynthResult matte = render(false);
-  return specular ? glossy : matte;
+  return matte;
 }
 
 // What the pipeline works on: a camera's 8-bit sRGB, linearised (highlights clipped).
