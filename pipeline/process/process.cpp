@@ -127,6 +127,34 @@ cv::Mat scaledLike(const cv::Mat& hdr, const cv::Mat& before, const cv::Mat& aft
   return out;
 }
 
+// Fills result.floorReflection and result.diffuseLinear (topLinear without the reflection, or
+// topLinear itself when off or none was found) and returns the 8-bit top the net is to see. The
+// floor is found from the depth's own normals, since RN-Net's come later; the reflection is
+// estimated on the 8-bit pair (what the net sees), also when a linear HDR top is given.
+cv::Mat takeOutFloorReflection(const Capture& capture, const ProcessOptions& options,
+                               ProcessResult& result) {
+  result.diffuseLinear = result.topLinear;
+  if (options.floorReflection.strength <= 0.f) return capture.top;
+  shading::FloorReflectionOptions reflectionOptions = options.floorReflection;
+  reflectionOptions.threads = options.threads;
+  const cv::Mat top8Linear =
+      capture.topLinear.empty() ? result.topLinear : srgbToLinear(capture.top);
+  result.floorReflection = shading::estimateFloorReflection(
+      top8Linear, srgbToLinear(capture.bottom), capture.baseline, result.depth.depth,
+      normalsFromDepth(result.depth.depth), reflectionOptions);
+  if (result.floorReflection.reflection.empty()) return capture.top;
+  const cv::Mat diffuse8Linear =
+      shading::removeReflection(top8Linear, result.floorReflection.reflection);
+  if (capture.topLinear.empty()) {
+    result.diffuseLinear = diffuse8Linear;
+  } else {
+    // Carried over to the HDR top; the reflection recorded is then in its units too.
+    result.diffuseLinear = scaledLike(result.topLinear, top8Linear, diffuse8Linear);
+    result.floorReflection.reflection = result.topLinear - result.diffuseLinear;
+  }
+  return options.floorReflectionForNet ? linearToSrgb8(diffuse8Linear) : capture.top;
+}
+
 // A horizontal unit vector perpendicular to the direction of p, for placing a second sphere.
 Eigen::Vector3d sideways(const Eigen::Vector3d& p) {
   Eigen::Vector3d side = Eigen::Vector3d::UnitY().cross(p);
@@ -197,32 +225,9 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   for (const Eigen::Vector3d& point : points) light.requireProbePoint(point, 0.05);
 
   // A glossy floor's mirror image of the room is taken out of the image before reflectance is
-  // estimated (the light keeps it: it is light leaving the floor). The floor is found from the
-  // depth's own normals, since RN-Net's come after this. Its time counts as the envlight stage's.
-  cv::Mat diffuseTop = capture.top;
-  result.diffuseLinear = result.topLinear;
-  if (options.floorReflection.strength > 0.f) {
-    shading::FloorReflectionOptions reflectionOptions = options.floorReflection;
-    reflectionOptions.threads = options.threads;
-    // Estimated on the 8-bit top (what the net sees), also when a linear HDR top is given.
-    const cv::Mat top8Linear =
-        capture.topLinear.empty() ? result.topLinear : srgbToLinear(capture.top);
-    result.floorReflection = shading::estimateFloorReflection(
-        top8Linear, srgbToLinear(capture.bottom), capture.baseline, result.depth.depth,
-        normalsFromDepth(result.depth.depth), reflectionOptions);
-    if (!result.floorReflection.reflection.empty()) {
-      const cv::Mat diffuse8Linear =
-          shading::removeReflection(top8Linear, result.floorReflection.reflection);
-      if (options.floorReflectionForNet) diffuseTop = linearToSrgb8(diffuse8Linear);
-      if (!capture.topLinear.empty()) {
-        // Carried over to the HDR top; the reflection recorded is then in its units too.
-        result.diffuseLinear = scaledLike(result.topLinear, top8Linear, diffuse8Linear);
-        result.floorReflection.reflection = result.topLinear - result.diffuseLinear;
-      } else {
-        result.diffuseLinear = diffuse8Linear;
-      }
-    }
-  }
+  // estimated (the light keeps it: it is light leaving the floor). Its time counts as the
+  // envlight stage's.
+  const cv::Mat diffuseTop = takeOutFloorReflection(capture, options, result);
   end("envlight");
 
   begin("rnnet");

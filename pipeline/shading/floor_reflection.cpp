@@ -12,13 +12,14 @@
 #include "pipeline/core/equirect.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/parallel_for.h"
+#include "pipeline/envlight/map_sampling.h"
 
 namespace rig::shading {
 
 namespace {
 
-// Normals within 35 degrees of straight up (y points down) may be floor: normals from depth are
-// noisy, and the plane test below does the rest.
+// Normals within 25 degrees of straight up (y points down) may be floor; the plane test below
+// does the rest.
 constexpr float kUpCosine = 0.906f;
 // The floor is looked for between these depths below the camera (metres), in bins this wide.
 constexpr float kLowestCameraHeight = 0.2f;
@@ -191,19 +192,16 @@ cv::Mat traceMirrorImage(const cv::Mat& linear, const cv::Mat& depth, const cv::
         // floor does not reflect itself, so the march goes on.
         const double surfaceHeight = grid.direction(at.x, at.y).y() * surface;
         if (surfaceHeight > floorHeight - planeTolerance) continue;
-        {
-          mirror.at<cv::Vec3f>(v, u) =
-              linear.at<cv::Vec3f>(at) * schlick(f0, static_cast<float>(view.y()));
-          break;
-        }
+        mirror.at<cv::Vec3f>(v, u) =
+            linear.at<cv::Vec3f>(at) * schlick(f0, static_cast<float>(view.y()));
+        break;
       }
     }
   });
   return mirror;
 }
 
-// The bottom image at the floor pixels of the top one, through the floor plane (bilinear,
-// wrapping across the seam); 0 elsewhere.
+// The bottom image at the floor pixels of the top one, through the floor plane; 0 elsewhere.
 cv::Mat bottomOnFloor(const cv::Mat& bottom, const cv::Mat& floor, double floorHeight,
                       double baseline) {
   const Equirect grid = Equirect::of(bottom);
@@ -214,17 +212,9 @@ cv::Mat bottomOnFloor(const cv::Mat& bottom, const cv::Mat& floor, double floorH
       if (!floor.at<uint8_t>(v, u)) continue;
       const Eigen::Vector3d d = grid.direction(u, v);
       if (d.y() <= 1e-6) continue;
-      const Eigen::Vector2d pixel = grid.pixel(d * (floorHeight / d.y()) - bottomCentre);
-      const int u0 = static_cast<int>(std::floor(pixel.x()));
-      const int v0 = static_cast<int>(std::floor(pixel.y()));
-      const float fu = static_cast<float>(pixel.x() - u0);
-      const float fv = static_cast<float>(pixel.y() - v0);
-      auto at = [&](int uu, int vv) {
-        return bottom.at<cv::Vec3f>(std::clamp(vv, 0, grid.height - 1),
-                                    (uu % grid.width + grid.width) % grid.width);
-      };
-      warped.at<cv::Vec3f>(v, u) = (1 - fv) * ((1 - fu) * at(u0, v0) + fu * at(u0 + 1, v0)) +
-                                   fv * ((1 - fu) * at(u0, v0 + 1) + fu * at(u0 + 1, v0 + 1));
+      const Eigen::Vector3f seen =
+          envlight::sampleMap(bottom, d * (floorHeight / d.y()) - bottomCentre);
+      warped.at<cv::Vec3f>(v, u) = cv::Vec3f(seen.x(), seen.y(), seen.z());
     }
   }
   return warped;
@@ -318,11 +308,12 @@ FloorReflection estimateFloorReflection(const cv::Mat& top, const cv::Mat& botto
   // two cameras see past an object's edge differently (parallax), as they do in its reflection,
   // which would correlate the two differences without any gloss.
   const int margin = static_cast<int>(std::lround(options.edgeMarginPixels * top.rows / 512.0));
-  cv::Mat fitted = result.floor;  // shared, not changed: erode() below writes a new Mat
+  cv::Mat fitted;  // its own buffer: eroding into a copy of result.floor's header would shrink it
   if (margin > 0) {
-    fitted = cv::Mat();
     cv::erode(result.floor, fitted,
               cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * margin + 1, 2 * margin + 1)));
+  } else {
+    fitted = result.floor;
   }
   double dd = 0, dm = 0;
   for (int v = 0; v < top.rows; ++v) {
