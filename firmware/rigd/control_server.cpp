@@ -90,6 +90,20 @@ void ControlServer::open() {
 }
 
 void ControlServer::close() {
+  // A client whose request was read is waiting for its answer (a capture, a calibration solve):
+  // it is told that none will come rather than finding the connection closed. Best effort and
+  // never blocking: the line fits the socket's buffer, and a client that has gone is skipped.
+  for (auto& [id, client] : clients_) {
+    if (!client.requested) continue;
+    const std::string line =
+        nlohmann::json{{"ok", false},
+                       {"error", "rigd stopped before answering '" + client.command +
+                                     "' (its log says how far it got)"}}
+            .dump() +
+        "\n";
+    [[maybe_unused]] const ssize_t sent =
+        ::send(client.fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+  }
   for (auto& [id, client] : clients_) ::close(client.fd);
   clients_.clear();
   if (listenFd_ >= 0) {
@@ -110,7 +124,7 @@ void ControlServer::accept(int64_t nowNs) {
   for (;;) {
     const int fd = ::accept4(listenFd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
     if (fd < 0) return;  // EAGAIN: no more waiting
-    clients_[nextId_++] = Client{fd, "", nowNs, false};
+    clients_[nextId_++] = Client{fd, "", nowNs, false, ""};
   }
 }
 
@@ -164,6 +178,7 @@ void ControlServer::handle(const std::vector<pollfd>& fds, const Handler& handle
       reply(id, {{"ok", false}, {"error", "a request is one JSON object line with \"command\""}});
       continue;
     }
+    client.command = request["command"].get<std::string>();
     handler(request, id);
   }
   // Clients that connected and said nothing are not kept forever.
@@ -224,6 +239,9 @@ nlohmann::json controlRequest(const std::string& path, const nlohmann::json& req
     if (answer.find('\n') != std::string::npos) break;
   }
   ::close(fd);
+  if (answer.empty()) {
+    throw rig::Error(path + ": rigd closed the connection without an answer (is it stopping?)");
+  }
   const size_t newline = answer.find('\n');
   try {
     return nlohmann::json::parse(answer.substr(0, newline));

@@ -27,6 +27,8 @@ class ControlServer {
   // Binds and listens; refuses (rig::Error) when another rigd answers on the path. A stale
   // socket file from a crash is replaced.
   void open();
+  // Tells every client still waiting for its reply that rigd stopped before answering, then
+  // closes all connections and removes the socket file.
   void close();
   const std::string& path() const { return path_; }
 
@@ -45,6 +47,7 @@ class ControlServer {
     std::string buffer;
     int64_t since = 0;
     bool requested = false;  // request read, waiting for the reply
+    std::string command;     // the request's command, named if rigd stops before the reply
   };
   void accept(int64_t nowNs);
   void drop(ClientId id);

@@ -1,7 +1,7 @@
 # Tests of the daemon rigd: configuration, state machine, and the whole daemon on the fakes.
 rig_add_test(rigd_logic_test
   SOURCES config_test.cpp state_machine_test.cpp frame_sync_test.cpp bracket_merge_test.cpp
-          calibration_session_test.cpp
+          calibration_session_test.cpp control_server_test.cpp
   LIBS rig_daemon)
 target_compile_definitions(rigd_logic_test PRIVATE
   RIGD_CONF_EXAMPLE="${CMAKE_SOURCE_DIR}/firmware/rigd/rigd.conf.example")
