@@ -1,7 +1,11 @@
 // rig.yaml writer and validating reader (OpenCV FileStorage).
 #include "calibration/rig_file.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -123,6 +127,55 @@ class FieldReader {
   std::string prefix_;
 };
 
+// OpenCV's YAML reader keeps integers in 32 bits and wraps larger ones without a word
+// (frame_width: 4294968320 reads as 1024), and its nodes keep no text to check afterwards. So
+// the file's text is scanned first: every plain integer token (outside quotes and comments)
+// must fit an int, else the line and the value are named.
+void refuseWideIntegers(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    bool quoted = false;
+    char quote = 0;
+    size_t start = std::string::npos;
+    for (size_t i = 0; i <= line.size(); ++i) {
+      const char c = i < line.size() ? line[i] : ' ';
+      if (quoted) {
+        if (c == quote) quoted = false;
+        continue;
+      }
+      if (c == '"' || c == '\'') {
+        quoted = true;
+        quote = c;
+        start = std::string::npos;
+        continue;
+      }
+      if (c == '#' && start == std::string::npos) break;
+      const bool separator = c == ' ' || c == '\t' || c == ',' || c == '[' || c == ']' ||
+                             c == '{' || c == '}' || c == ':' || c == '\r';
+      if (!separator) {
+        if (start == std::string::npos) start = i;
+        continue;
+      }
+      if (start == std::string::npos) continue;
+      const std::string token = line.substr(start, i - start);
+      start = std::string::npos;
+      const size_t digits = token.find_first_not_of("+-") == 1 ? 1 : 0;
+      if (token.size() <= digits ||
+          token.find_first_not_of("0123456789", digits) != std::string::npos) {
+        continue;  // not a plain integer (a real, a word, a date)
+      }
+      errno = 0;
+      const long long value = std::strtoll(token.c_str(), nullptr, 10);
+      if (errno == ERANGE || value > std::numeric_limits<int>::max() ||
+          value < std::numeric_limits<int>::min()) {
+        throw Error(path + ":" + std::to_string(number) + ": the integer " + token +
+                    " does not fit 32 bits (OpenCV would read it wrapped)");
+      }
+    }
+  }
+}
+
 lens::FisheyeLens readLens(const FieldReader& in, double& rmsPixels) {
   if (in.text("model") != "kannala_brandt") in.fail("model", "must be kannala_brandt");
   lens::FisheyeLens lens;
@@ -208,6 +261,7 @@ void writeRigFile(const std::string& path, const RigCalibration& rig) {
 
 RigCalibration readRigFile(const std::string& path) {
   requireReadableFile(path);
+  refuseWideIntegers(path);
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))

@@ -155,6 +155,33 @@ TEST_F(RigFileTest, RefusesWrongTypes) {
               HasSubstr("'top.frame_height' is not an integer"));
 }
 
+// OpenCV keeps YAML integers in 32 bits and wraps larger ones silently: 2^32 + 1280 would read
+// as a valid 1280. The reader names the line and the value instead.
+TEST_F(RigFileTest, RefusesIntegersWiderThan32Bits) {
+  const std::string message = errorAfterEdit("frame_height: 1280", "frame_height: 4294968576");
+  EXPECT_THAT(message, HasSubstr("edited.yaml:"));
+  EXPECT_THAT(message, HasSubstr("the integer 4294968576 does not fit 32 bits"));
+  EXPECT_THAT(errorAfterEdit("views_used: [0-9]+", "views_used: -2147483649"),
+              HasSubstr("the integer -2147483649 does not fit 32 bits"));
+  EXPECT_THAT(errorAfterEdit("views_rejected: [0-9]+", "views_rejected: 99999999999999999999"),
+              HasSubstr("the integer 99999999999999999999 does not fit 32 bits"));
+}
+
+// The scan looks only at plain integers: the largest int, digits inside the quoted date and
+// long reals still read.
+TEST_F(RigFileTest, IntegerScanLeavesRealsDatesAndInt32Alone) {
+  const std::string original = writtenText();
+  std::string edited = std::regex_replace(original, std::regex("views_rejected: [0-9]+"),
+                                          "views_rejected: 2147483647 # 99999999999");
+  edited = std::regex_replace(edited, std::regex("date: [^\n]*"),
+                              "date: \"2026-12-24T10:00:00Z 99999999999\"");
+  ASSERT_NE(edited, original);
+  std::ofstream(path("edited.yaml")) << edited;
+  const RigCalibration rig = readRigFile(path("edited.yaml"));
+  EXPECT_EQ(rig.viewsRejected, 2147483647);
+  EXPECT_EQ(rig.date, "2026-12-24T10:00:00Z 99999999999");
+}
+
 TEST_F(RigFileTest, RefusesInconsistentValues) {
   EXPECT_THAT(errorAfterEdit("frame_width: 2560", "frame_width: 2000"),
               HasSubstr("'top.frame_width' must be twice frame_height"));
