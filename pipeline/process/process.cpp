@@ -306,6 +306,21 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   result.refineEnergy = refined.energy;
   result.refineDataShare = refined.dataShare;
   end("refine");
+  if (options.glossCorrection) {
+    // Timed on its own, inside the refinement's progress step. Both cameras' 8-bit images and
+    // the 8-bit refined reflectance, as the weights were fitted on (an HDR top is in other units
+    // than the bottom).
+    started = Clock::now();
+    cpuStarted = processCpuSeconds();
+    cv::Mat reflectanceSrgb;
+    linearToSrgb8(result.reflectanceRefined).convertTo(reflectanceSrgb, CV_32F, 1.0 / 255.0);
+    result.gloss = refine::glossCorrection(srgbToLinear(capture.top), srgbToLinear(capture.bottom),
+                                           result.depth.depth, reflectanceSrgb, capture.baseline,
+                                           options.threads);
+    result.reflectanceRefined =
+        refine::applyGlossCorrection(result.reflectanceRefined, result.gloss.factor);
+    end("gloss");
+  }
 
   begin("lighting");
   const int mapHeight = options.mapHeight > 0 ? options.mapHeight : capture.top.rows;

@@ -10,6 +10,7 @@
 
 #include "pipeline/depth/depth_estimation.h"
 #include "pipeline/normals/manhattan.h"
+#include "pipeline/refine/gloss_correction.h"
 #include "pipeline/refine/refine.h"
 #include "pipeline/shading/floor_reflection.h"
 #include "pipeline/shading/shading_map.h"
@@ -98,6 +99,11 @@ struct ProcessOptions {
   // within 25 degrees of up), where a glossy finish mirrors the room at grazing angles.
   enum class UnexplainedWhere { Everywhere, Floors };
   UnexplainedWhere unexplainedWhere = UnexplainedWhere::Floors;
+  // The refined reflectance darkened where the two cameras disagree as glossy surfaces do
+  // (pipeline/refine/gloss_correction.h). Chosen by a rule fixed beforehand (pipeline/refine/
+  // README.md, "Gloss correction"): refined sMSE 0.973x on 30 held-out rig synth rooms, then
+  // 0.955x on 35 others; lrg360 bedroom and classroom in the README's table.
+  bool glossCorrection = true;
   // Illumination-map points (top camera frame, metres); empty = chosen automatically in free
   // space around the camera (see automaticProbes()).
   std::vector<Eigen::Vector3d> probes;
@@ -126,11 +132,12 @@ struct ProcessResult {
   cv::Mat topLinear;      // CV_32FC3, the light
   cv::Mat diffuseLinear;  // topLinear without the floor's reflection: the refinement's image
   shading::FloorReflection floorReflection;  // empty reflection when off or none was found
-  cv::Mat normal;              // CV_32FC3 unit normals (RN-Net, or from depth without a model)
-  cv::Mat reflectanceCoarse;   // CV_32FC3 linear [0, 1]
-  cv::Mat shadingInitial;      // CV_32FC3 from the near-field light
-  cv::Mat reflectanceRefined;  // CV_32FC3 linear [0, 1]
-  cv::Mat shadingRefined;      // CV_32FC3, image ~ reflectanceRefined * shadingRefined
+  cv::Mat normal;                 // CV_32FC3 unit normals (RN-Net, or from depth without a model)
+  cv::Mat reflectanceCoarse;      // CV_32FC3 linear [0, 1]
+  cv::Mat shadingInitial;         // CV_32FC3 from the near-field light
+  cv::Mat reflectanceRefined;     // CV_32FC3 linear [0, 1], after the gloss correction when on
+  refine::GlossCorrection gloss;  // empty factor when off
+  cv::Mat shadingRefined;         // CV_32FC3, image ~ reflectanceRefined * shadingRefined
   std::vector<ProbeResult> probes;
   std::vector<StageTime> times;
   std::vector<double> refineEnergy;

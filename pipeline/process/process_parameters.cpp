@@ -54,6 +54,7 @@ nlohmann::json processParameters(const ProcessOptions& options, int imageRows) {
             {"fresnel_f0", options.floorReflection.fresnelF0},
             {"edge_margin_px_at_512", options.floorReflection.edgeMarginPixels},
             {"for", options.floorReflectionForNet ? "all" : "refine"}}},
+          {"gloss_correction", options.glossCorrection},
           {"refine",
            {{"lambda_reflectance", options.refine.lambdaReflectance},
             {"lambda_shading", options.refine.lambdaShading},

@@ -70,6 +70,10 @@ nlohmann::json qualityIndicators(const ProcessResult& result) {
   q["floor_height_m"] = result.floorReflection.floorHeight;
   q["floor_reflection_gain"] = result.floorReflection.gain;
   q["floor_reflection_share"] = result.floorReflection.reflectedShare;
+  if (!result.gloss.factor.empty()) {
+    q["gloss_darkened_share"] = result.gloss.darkenedShare;
+    q["gloss_mean_factor"] = result.gloss.meanFactor;
+  }
   if (!result.refineEnergy.empty()) {
     q["refine_energy_start"] = result.refineEnergy.front();
     q["refine_energy_end"] = result.refineEnergy.back();
@@ -170,6 +174,9 @@ std::vector<Output> outputsOf(const ProcessResult& result, const Previews& previ
   }
   if (!result.floorReflection.reflection.empty()) {
     outputs.push_back({"floor_reflection.exr", denseExr(result.floorReflection.reflection)});
+  }
+  if (!result.gloss.factor.empty()) {
+    outputs.push_back({"gloss_factor.exr", exr(result.gloss.factor)});
   }
   outputs.push_back({"depth.exr", exr(result.depth.depth)});
   outputs.push_back({"confidence.exr", exr(result.depth.confidence)});

@@ -6,6 +6,8 @@
 
 #include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
+#include "pipeline/rnnet/model.h"
+#include "pipeline/rnnet/shipped_model.h"
 #include "tests/support/rendered_room.h"
 #include "tools/eval/metrics.h"
 
@@ -36,7 +38,12 @@ TEST_F(ProcessRoom, ProducesEveryOutputFiniteAndPlausible) {
                      [&](const std::string& stage, int, int) { stages.push_back(stage); });
   EXPECT_EQ(stages, (std::vector<std::string>{"depth", "envlight", "rnnet", "shading", "refine",
                                               "lighting"}));
-  ASSERT_EQ(result.times.size(), stages.size());
+  // Each stage timed, and the gloss correction on its own inside the refinement's step.
+  std::vector<std::string> timed;
+  for (const StageTime& t : result.times) timed.push_back(t.stage);
+  EXPECT_EQ(timed, (std::vector<std::string>{"depth", "envlight", "rnnet", "shading", "refine",
+                                             "gloss", "lighting"}));
+  EXPECT_EQ(result.gloss.factor.size(), cv::Size(256, 128));
   for (const cv::Mat* m :
        {&result.depth.depth, &result.normal, &result.reflectanceCoarse, &result.reflectanceRefined,
         &result.shadingInitial, &result.shadingRefined}) {
@@ -178,6 +185,60 @@ TEST(ProcessFloorReflection, DarkensAGlossyFloorOnly) {
               2 * cv::mean(removed.floorReflection.reflection, floor)[1],
               1e-2 * cv::mean(hdr.floorReflection.reflection, floor)[1])
       << "(the HDR one records what was removed: less where the image was darker than it)";
+}
+
+// The gloss correction end to end with the shipped net, on rooms no choice was made on (seeds
+// first + 14 of two held-out styles, at 256 rows): a noir room's glossy black wardrobes come out
+// darker and its refined error drops; in a matte classic room it finds almost no gloss.
+struct GlossRun {
+  double off = 0, on = 0, darkened = 0;
+};
+GlossRun glossRun(uint32_t seed, synth::RoomStyle style, bool specular, int rows = 256) {
+  synth::SynthOptions room;
+  room.seed = seed;
+  room.style = style;
+  room.specular = specular;
+  room.width = 2 * rows;
+  room.height = rows;
+  room.supersample = 1;
+  const synth::SynthResult rendered = synth::synthesize(room);
+  Capture capture;
+  capture.top = linearToSrgb8(rendered.top.radiance, static_cast<float>(rendered.exposure));
+  capture.bottom = linearToSrgb8(rendered.bottom.radiance, static_cast<float>(rendered.exposure));
+  const rnnet::Model model =
+      rnnet::Model::load(rnnet::findShippedModel(rnnet::kShippedInt8Model, "gloss test"));
+  ProcessOptions options;
+  options.probes = {Eigen::Vector3d(0, 0, 0.5)};
+  EXPECT_TRUE(options.glossCorrection) << "on by default";
+  const ProcessResult on = processCapture(capture, &model, options);
+  options.glossCorrection = false;
+  const ProcessResult off = processCapture(capture, &model, options);
+  EXPECT_TRUE(off.gloss.factor.empty());
+  const cv::Mat truth = linearToSrgb8(rendered.top.reflectance);
+  GlossRun run;
+  run.off = eval::reflectanceSmse(linearToSrgb8(off.reflectanceRefined), truth, eval::Region::Full);
+  run.on = eval::reflectanceSmse(linearToSrgb8(on.reflectanceRefined), truth, eval::Region::Full);
+  run.darkened = on.gloss.darkenedShare;
+  std::printf(
+      "seed %u: refined sMSE %.5f without, %.5f with the gloss correction (%.1f %% darkened)\n",
+      seed, run.off, run.on, 100 * run.darkened);
+  return run;
+}
+
+TEST(ProcessGlossCorrection, DarkensAGlossyNoirRoomsErrorAway) {
+  const GlossRun noir = glossRun(49014, synth::RoomStyle::Noir, true);
+  EXPECT_LT(noir.on, 0.97 * noir.off);
+  EXPECT_GT(noir.darkened, 0.05);
+}
+
+// On a matte room the two cameras agree: almost nothing is darkened as gloss. (Its error still
+// moves, by -10 % to +21 % on single matte rooms at 256 and 512 rows, 0.5 % and 1.8 % on the
+// held-out classic sets' means: the luminance features also give a mild per-pixel contrast
+// change, factors 0.95-1.1 on 90 % of a classic room's pixels; pipeline/refine/README.md.)
+TEST(ProcessGlossCorrection, FindsAlmostNoGlossInAMatteRoom) {
+  const GlossRun matte = glossRun(9014, synth::RoomStyle::Classic, false);
+  EXPECT_LT(matte.darkened, 0.02);
+  EXPECT_LT(matte.on, 1.3 * matte.off);
 }
 
 }  // namespace

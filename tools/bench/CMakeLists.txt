@@ -19,6 +19,7 @@ rig_add_benchmark(shading_bench SOURCES shading_bench.cpp LIBS rig_shading rig_r
 rig_add_benchmark(process_bench SOURCES process_bench.cpp LIBS rig_process)
 rig_add_benchmark(color_bench SOURCES color_bench.cpp LIBS rig_core)
 rig_add_benchmark(image_detail_bench SOURCES image_detail_bench.cpp LIBS rig_rnnet)
+rig_add_benchmark(gloss_bench SOURCES gloss_bench.cpp LIBS rig_refine rig_core)
 rig_add_benchmark(normals_bench SOURCES normals_bench.cpp LIBS rig_normals rig_core)
 target_link_libraries(process_bench PRIVATE rig_rnnet_shipped)
 rig_add_benchmark(storage_bench SOURCES storage_bench.cpp LIBS rig_storage)

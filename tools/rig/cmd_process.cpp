@@ -69,6 +69,7 @@ int runProcess(int argc, char** argv) {
       "DIR.partial, renamed when complete): depth.exr/png, confidence.exr, points.ply, "
       "normal.exr/png, reflectance.exr/png (coarse), reflectance_refined.exr/png, "
       "shading_initial.exr, shading.exr/png (refined), floor_reflection.exr (when taken out), "
+      "gloss_factor.exr (the gloss correction's factor on the refined reflectance), "
       "light_<i>.exr/png, insert_<i>.png, "
       "preview.png (contact sheet of everything) and manifest.json (inputs and checksums, "
       "parameters, software version, seconds per stage, quality indicators).");
@@ -98,6 +99,10 @@ int runProcess(int argc, char** argv) {
              std::to_string(rig::process::ProcessOptions().netHeight))
       .value("net-mirror", "on|off",
              "also run RN-Net on the mirror image and average the two (one more net run)", "on")
+      .value("gloss-correction", "on|off",
+             "darken the refined reflectance where the two cameras disagree as glossy surfaces "
+             "do (gloss_factor.exr)",
+             rig::process::ProcessOptions().glossCorrection ? "on" : "off")
       .value("net-detail", "A",
              "put the full-size image's detail back into the net's enlarged reflectance, "
              "(image / image at the net's size)^A; 0 = plain enlargement",
@@ -213,6 +218,11 @@ int runProcess(int argc, char** argv) {
     throw rig::cli::UsageError("--net-mirror: '" + netMirror + "' is neither on nor off");
   }
   settings.netMirror = netMirror == "on";
+  const std::string gloss = options.text("gloss-correction");
+  if (gloss != "on" && gloss != "off") {
+    throw rig::cli::UsageError("--gloss-correction: '" + gloss + "' is neither on nor off");
+  }
+  settings.glossCorrection = gloss == "on";
   const double netDetail = options.number("net-detail");
   if (!(netDetail >= 0.0 && netDetail <= 2.0))
     throw rig::cli::UsageError("--net-detail must be 0..2");

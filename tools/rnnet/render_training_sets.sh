@@ -42,6 +42,14 @@ sets=(
   "heldout-sun-noir-512 49100 49109 512x1024 stereo noir specular-sun"
   "heldout-darkfloor-512 29200 29204 512x1024 stereo dark specular-dark-floor"
   "heldout-sunwall-512 29300 29304 512x1024 stereo dark specular-sun-tall"
+  # The gloss corrector's fit (tools/shading/fit_gloss_corrector.py; session 24 rendered these
+  # into one folder per held-out style name): 4 rooms of each held-out style, seeds first+10..13.
+  "gloss-fit-classic 9010 9013 512x1024 stereo classic matte"
+  "gloss-fit-dark 29010 29013 512x1024 stereo dark matte"
+  "gloss-fit-spec-classic 9110 9113 512x1024 stereo classic specular"
+  "gloss-fit-spec-dark 29110 29113 512x1024 stereo dark specular"
+  "gloss-fit-noir 49010 49013 512x1024 stereo noir specular"
+  "gloss-fit-classroom 59010 59013 512x1024 stereo classroom specular"
 )
 known=" $(for s in "${sets[@]}"; do echo -n "${s%% *} "; done)"
 for want in "$@"; do
