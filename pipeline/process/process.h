@@ -102,7 +102,9 @@ struct ProcessOptions {
   // The refined reflectance darkened where the two cameras disagree as glossy surfaces do
   // (pipeline/refine/gloss_correction.h). Chosen by a rule fixed beforehand (pipeline/refine/
   // README.md, "Gloss correction"): refined sMSE 0.973x on 30 held-out rig synth rooms, then
-  // 0.955x on 35 others; lrg360 bedroom and classroom in the README's table.
+  // 0.955x on 35 others; lrg360 bedroom and classroom in the README's table. Fitted and
+  // measured with the other defaults; with --floor-reflection, --coarse, --model none, --depth
+  // or the sgbm matcher it runs the same but was not measured.
   bool glossCorrection = true;
   // Illumination-map points (top camera frame, metres); empty = chosen automatically in free
   // space around the camera (see automaticProbes()).
@@ -137,7 +139,8 @@ struct ProcessResult {
   cv::Mat shadingInitial;         // CV_32FC3 from the near-field light
   cv::Mat reflectanceRefined;     // CV_32FC3 linear [0, 1], after the gloss correction when on
   refine::GlossCorrection gloss;  // empty factor when off
-  cv::Mat shadingRefined;         // CV_32FC3, image ~ reflectanceRefined * shadingRefined
+  cv::Mat shadingRefined;  // CV_32FC3, image ~ reflectance * shadingRefined (before the gloss
+                           // correction)
   std::vector<ProbeResult> probes;
   std::vector<StageTime> times;
   std::vector<double> refineEnergy;

@@ -150,17 +150,25 @@ cv::Mat glossFeatures(const cv::Mat& topLinear, const cv::Mat& bottomLinear, con
   const int window = 2 * std::max(1, static_cast<int>(std::nearbyint(4.0 * scale))) + 1;
   const int search = std::max(1, static_cast<int>(std::nearbyint(scale)));
 
+  // A depth that is not finite (possible from a --depth file) is a hole, as 0 is: what the fit
+  // saw for pixels without depth.
+  cv::Mat holesZero = depth.clone();
+  cv::patchNaNs(holesZero, 0.0);
+  holesZero.setTo(0.f, holesZero == std::numeric_limits<float>::infinity());
+  holesZero.setTo(0.f, holesZero == -std::numeric_limits<float>::infinity());
+  const cv::Mat& depthMetres = holesZero;
+
   const cv::Mat topLuminance = channelMean(topLinear);
   const cv::Mat top = blurred(topLuminance, sigma);
-  const cv::Mat bottom =
-      blurred(channelMean(bottomSeenFromTop(bottomLinear, depth, baselineMetres, threads)), sigma);
+  const cv::Mat bottom = blurred(
+      channelMean(bottomSeenFromTop(bottomLinear, depthMetres, baselineMetres, threads)), sigma);
   cv::Mat raw;
   cv::absdiff(top, bottom, raw);
   cv::divide(raw, cv::max(top, 1e-4), raw);
   const cv::Mat searched = searchedDisagreement(top, bottom, search, threads);
 
   cv::Mat logDepth;
-  cv::log(cv::max(depth, 0.05), logDepth);
+  cv::log(cv::max(depthMetres, 0.05), logDepth);
   const cv::Mat kernel = cv::Mat::ones(window, window, CV_8U);
   cv::Mat dilated, eroded;
   cv::dilate(logDepth, dilated, kernel);
@@ -202,7 +210,7 @@ GlossCorrection glossCorrection(const cv::Mat& topLinear, const cv::Mat& bottomL
       correctorRow(features.ptr<float>(v), depth.cols, result.factor.ptr<float>(v));
     }
   });
-  // A pixel without a finite feature (a non-finite depth given with --depth) keeps its value.
+  // Never NaN, whatever slipped through (the features of finite inputs are finite).
   cv::patchNaNs(result.factor, 1.0);
   // sMSE (what the weights were fitted on) is blind to a global scale; the median at 1 keeps
   // the typical pixel's value, so little is clipped at 1 in applyGlossCorrection.

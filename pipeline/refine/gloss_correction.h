@@ -5,9 +5,9 @@
 // surface looks different from the bottom camera 20 cm lower, paint does not: the bottom image
 // warped into the top's view through our depth disagrees with the top there. A small per-pixel
 // MLP (8-16-16-1, tanh; weights fitted by tools/shading/fit_gloss_corrector.py on 24 rig synth
-// rooms no other choice was made on) turns that disagreement, our depth's edges (where warp
-// errors mimic it), the image's texture and the image's and reflectance's log luminance into a
-// factor on the sRGB reflectance. Measured end to end in pipeline/refine/README.md ("Gloss
+// rooms outside the sets it was chosen and scored on) turns that disagreement, our depth's edges
+// (where warp errors mimic it), the image's texture and the image's and reflectance's log luminance
+// into a factor on the sRGB reflectance. Measured end to end in pipeline/refine/README.md ("Gloss
 // correction").
 #pragma once
 

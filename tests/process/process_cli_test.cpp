@@ -130,6 +130,36 @@ TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectanc
   EXPECT_LT(meanChange, 0.1) << "the average is far from a single run";
 }
 
+// The gloss correction is on by default: its factor map is written and listed, its time and
+// quality indicators recorded; `--gloss-correction off` leaves all of that out; another word is
+// refused in one line.
+TEST_F(ProcessCli, GlossCorrectionIsOnByDefaultAndOffLeavesNoTrace) {
+  for (const std::string mode : {"default", "off"}) {
+    const fs::path out = root_ / ("gloss_" + mode);
+    const std::string flag = mode == "default" ? "" : " --gloss-correction off";
+    const auto run = runRig("process " + pairArgs() + flag + " --quiet --out " + out.string());
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(out / "manifest.json"));
+    const bool on = mode == "default";
+    EXPECT_EQ(manifest["parameters"]["gloss_correction"].get<bool>(), on);
+    EXPECT_EQ(fs::exists(out / "gloss_factor.exr"), on);
+    EXPECT_EQ(manifest["files"].contains("gloss_factor.exr"), on);
+    EXPECT_EQ(manifest["seconds"].contains("gloss"), on);
+    EXPECT_EQ(manifest["quality"].contains("gloss_darkened_share"), on);
+    if (on) {
+      const cv::Mat factor = rig::readExr((out / "gloss_factor.exr").string());
+      EXPECT_EQ(factor.size(), rig::readExr((out / "depth.exr").string()).size());
+      EXPECT_TRUE(cv::checkRange(factor, true, nullptr, 1e-3, 1e3)) << "not a positive factor";
+    }
+  }
+  const auto bad = runRig("process " + pairArgs() + " --gloss-correction maybe --quiet --out " +
+                          (root_ / "gloss_bad").string());
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.output.find("--gloss-correction: 'maybe' is neither on nor off"), std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(root_ / "gloss_bad"));
+}
+
 // With the net run reduced (here 128 rows of a 256-row room), the image's detail goes back into
 // its enlarged reflectance by default (--net-detail 1): manifest.json records it, and the coarse
 // reflectance has more fine structure than the plain enlargement (--net-detail 0).

@@ -187,9 +187,9 @@ TEST(ProcessFloorReflection, DarkensAGlossyFloorOnly) {
       << "(the HDR one records what was removed: less where the image was darker than it)";
 }
 
-// The gloss correction end to end with the shipped net, on rooms no choice was made on (seeds
-// first + 14 of two held-out styles, at 256 rows): a noir room's glossy black wardrobes come out
-// darker and its refined error drops; in a matte classic room it finds almost no gloss.
+// The gloss correction end to end with the shipped net, on rooms it was neither fitted nor chosen
+// on (seeds first + 14 of two held-out styles, at 256 rows): a noir room's glossy black wardrobes
+// come out darker and its refined error drops; in a matte classic room it finds almost no gloss.
 struct GlossRun {
   double off = 0, on = 0, darkened = 0;
 };

@@ -87,12 +87,18 @@ TEST(GlossCorrection, BadInputIsNamed) {
               glossCorrection(rgb, small, depth, rgb, 0.2);
             }).find("bottom image is 8x4 with 3 channel(s), expected 16x8 3-channel float"),
             std::string::npos);
-  // A depth that is not finite somewhere leaves those pixels as they were, not NaN.
+  // A depth that is not finite somewhere is a hole, exactly as a depth of 0 there.
   cv::Mat holed = depth.clone();
   holed.at<float>(3, 5) = NAN;
   holed.at<float>(4, 9) = INFINITY;
+  holed.at<float>(6, 2) = -INFINITY;
+  cv::Mat zeroed = depth.clone();
+  zeroed.at<float>(3, 5) = zeroed.at<float>(4, 9) = zeroed.at<float>(6, 2) = 0.f;
   const GlossCorrection patched = glossCorrection(rgb, rgb, holed, rgb, 0.2);
   EXPECT_TRUE(cv::checkRange(patched.factor));
+  EXPECT_EQ(
+      cv::norm(patched.factor, glossCorrection(rgb, rgb, zeroed, rgb, 0.2).factor, cv::NORM_INF),
+      0.0);
   EXPECT_NE(message([&] { glossCorrection(rgb, rgb, depth, rgb, 0.0); }).find("baseline"),
             std::string::npos);
   EXPECT_NE(message([&] { glossCorrection(rgb, rgb, depth, rgb, NAN); }).find("baseline"),

@@ -69,7 +69,7 @@ int runProcess(int argc, char** argv) {
       "DIR.partial, renamed when complete): depth.exr/png, confidence.exr, points.ply, "
       "normal.exr/png, reflectance.exr/png (coarse), reflectance_refined.exr/png, "
       "shading_initial.exr, shading.exr/png (refined), floor_reflection.exr (when taken out), "
-      "gloss_factor.exr (the gloss correction's factor on the refined reflectance), "
+      "gloss_factor.exr (when on: the gloss correction's factor on the refined reflectance), "
       "light_<i>.exr/png, insert_<i>.png, "
       "preview.png (contact sheet of everything) and manifest.json (inputs and checksums, "
       "parameters, software version, seconds per stage, quality indicators).");
