@@ -1,6 +1,8 @@
 // The manifest's record of a run's settings (see process_parameters.h).
 #include "pipeline/process/process_parameters.h"
 
+#include "pipeline/refine/gloss_correction.h"
+
 namespace rig::process {
 
 namespace {
@@ -55,6 +57,7 @@ nlohmann::json processParameters(const ProcessOptions& options, int imageRows) {
             {"edge_margin_px_at_512", options.floorReflection.edgeMarginPixels},
             {"for", options.floorReflectionForNet ? "all" : "refine"}}},
           {"gloss_correction", options.glossCorrection},
+          {"gloss_weights", refine::glossWeightsSource()},
           {"refine",
            {{"lambda_reflectance", options.refine.lambdaReflectance},
             {"lambda_shading", options.refine.lambdaShading},

@@ -221,6 +221,10 @@ GlossCorrection glossCorrection(const cv::Mat& topLinear, const cv::Mat& bottomL
   return result;
 }
 
+const char* glossWeightsSource() {
+  return gloss_weights::kSource;
+}
+
 cv::Mat applyGlossCorrection(const cv::Mat& reflectanceLinear, const cv::Mat& factor) {
   requireImage(reflectanceLinear, CV_32FC3, reflectanceLinear.size(), "reflectance");
   requireImage(factor, CV_32F, reflectanceLinear.size(), "factor");

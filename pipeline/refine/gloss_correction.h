@@ -38,6 +38,9 @@ GlossCorrection glossCorrection(const cv::Mat& topLinear, const cv::Mat& bottomL
                                 const cv::Mat& depth, const cv::Mat& reflectanceSrgb,
                                 double baselineMetres, int threads = 2);
 
+// The weights' checkpoint (gloss_corrector_weights.h), for the manifest.
+const char* glossWeightsSource();
+
 // min(1, reflectance in sRGB x factor), returned as linear RGB (CV_32FC3) like its input.
 cv::Mat applyGlossCorrection(const cv::Mat& reflectanceLinear, const cv::Mat& factor);
 

@@ -142,6 +142,7 @@ TEST_F(ProcessCli, GlossCorrectionIsOnByDefaultAndOffLeavesNoTrace) {
     const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(out / "manifest.json"));
     const bool on = mode == "default";
     EXPECT_EQ(manifest["parameters"]["gloss_correction"].get<bool>(), on);
+    EXPECT_EQ(manifest["parameters"]["gloss_weights"].get<std::string>(), "gloss-corrector-s24.pt");
     EXPECT_EQ(fs::exists(out / "gloss_factor.exr"), on);
     EXPECT_EQ(manifest["files"].contains("gloss_factor.exr"), on);
     EXPECT_EQ(manifest["seconds"].contains("gloss"), on);
