@@ -127,6 +127,12 @@ cv::Mat scaledLike(const cv::Mat& hdr, const cv::Mat& before, const cv::Mat& aft
   return out;
 }
 
+// The 8-bit top linearised (the bottom's units): topLinear itself unless a linear HDR top was
+// given.
+cv::Mat linear8BitTop(const Capture& capture, const ProcessResult& result) {
+  return capture.topLinear.empty() ? result.topLinear : srgbToLinear(capture.top);
+}
+
 // Fills result.floorReflection and result.diffuseLinear (topLinear without the reflection, or
 // topLinear itself when off or none was found) and returns the 8-bit top the net is to see. The
 // floor is found from the depth's own normals, since RN-Net's come later; the reflection is
@@ -137,8 +143,7 @@ cv::Mat takeOutFloorReflection(const Capture& capture, const ProcessOptions& opt
   if (options.floorReflection.strength <= 0.f) return capture.top;
   shading::FloorReflectionOptions reflectionOptions = options.floorReflection;
   reflectionOptions.threads = options.threads;
-  const cv::Mat top8Linear =
-      capture.topLinear.empty() ? result.topLinear : srgbToLinear(capture.top);
+  const cv::Mat top8Linear = linear8BitTop(capture, result);
   result.floorReflection = shading::estimateFloorReflection(
       top8Linear, srgbToLinear(capture.bottom), capture.baseline, result.depth.depth,
       normalsFromDepth(result.depth.depth), reflectionOptions);
@@ -314,11 +319,11 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     cpuStarted = processCpuSeconds();
     cv::Mat reflectanceSrgb;
     linearToSrgb8(result.reflectanceRefined).convertTo(reflectanceSrgb, CV_32F, 1.0 / 255.0);
-    result.gloss = refine::glossCorrection(srgbToLinear(capture.top), srgbToLinear(capture.bottom),
-                                           result.depth.depth, reflectanceSrgb, capture.baseline,
-                                           options.threads);
-    result.reflectanceRefined =
-        refine::applyGlossCorrection(result.reflectanceRefined, result.gloss.factor);
+    result.gloss = refine::glossCorrection(linear8BitTop(capture, result),
+                                           srgbToLinear(capture.bottom), result.depth.depth,
+                                           reflectanceSrgb, capture.baseline, options.threads);
+    result.reflectanceRefined = refine::applyGlossCorrection(result.reflectanceRefined,
+                                                             result.gloss.factor, options.threads);
     end("gloss");
   }
 

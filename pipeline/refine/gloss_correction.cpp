@@ -177,11 +177,9 @@ cv::Mat glossFeatures(const cv::Mat& topLinear, const cv::Mat& bottomLinear, con
 
   cv::Mat logImage;
   cv::log(topLuminance + 1e-3, logImage);
+  const cv::Mat localMean = blurred(logImage, sigma);
   cv::Mat spread;
-  cv::sqrt(cv::max(blurred(logImage.mul(logImage), sigma) -
-                       blurred(logImage, sigma).mul(blurred(logImage, sigma)),
-                   0.0),
-           spread);
+  cv::sqrt(cv::max(blurred(logImage.mul(logImage), sigma) - localMean.mul(localMean), 0.0), spread);
   cv::Mat logReflectance;
   cv::log(channelMean(reflectanceSrgb) + 0.01, logReflectance);
 
@@ -225,20 +223,23 @@ const char* glossWeightsSource() {
   return gloss_weights::kSource;
 }
 
-cv::Mat applyGlossCorrection(const cv::Mat& reflectanceLinear, const cv::Mat& factor) {
+cv::Mat applyGlossCorrection(const cv::Mat& reflectanceLinear, const cv::Mat& factor, int threads) {
   requireImage(reflectanceLinear, CV_32FC3, reflectanceLinear.size(), "reflectance");
   requireImage(factor, CV_32F, reflectanceLinear.size(), "factor");
   cv::Mat out(reflectanceLinear.size(), CV_32FC3);
-  for (int v = 0; v < out.rows; ++v) {
-    const auto* in = reflectanceLinear.ptr<cv::Vec3f>(v);
-    const float* k = factor.ptr<float>(v);
-    auto* o = out.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < out.cols; ++u) {
-      for (int c = 0; c < 3; ++c) {
-        o[u][c] = srgbToLinear(std::min(1.f, linearToSrgb(in[u][c]) * k[u]));
+  // Two powers per value, ~40 ms on one thread at 512x1024: split over the rows.
+  parallelRanges(out.rows, threads, 16, [&](int first, int last) {
+    for (int v = first; v < last; ++v) {
+      const auto* in = reflectanceLinear.ptr<cv::Vec3f>(v);
+      const float* k = factor.ptr<float>(v);
+      auto* o = out.ptr<cv::Vec3f>(v);
+      for (int u = 0; u < out.cols; ++u) {
+        for (int c = 0; c < 3; ++c) {
+          o[u][c] = srgbToLinear(std::min(1.f, linearToSrgb(in[u][c]) * k[u]));
+        }
       }
     }
-  }
+  });
   return out;
 }
 

@@ -42,6 +42,7 @@ GlossCorrection glossCorrection(const cv::Mat& topLinear, const cv::Mat& bottomL
 const char* glossWeightsSource();
 
 // min(1, reflectance in sRGB x factor), returned as linear RGB (CV_32FC3) like its input.
-cv::Mat applyGlossCorrection(const cv::Mat& reflectanceLinear, const cv::Mat& factor);
+cv::Mat applyGlossCorrection(const cv::Mat& reflectanceLinear, const cv::Mat& factor,
+                             int threads = 2);
 
 }  // namespace rig::refine
