@@ -11,6 +11,7 @@ add_library(rig_core
   ply.cpp
   point_cloud.cpp
   rotate.cpp
+  short_number.cpp
   stereo_geometry.cpp
 )
 target_link_libraries(rig_core PUBLIC

@@ -8,6 +8,7 @@
 
 #include "pipeline/core/equirect.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/short_number.h"
 #include "pipeline/normals/guided_filter.h"
 
 namespace rig::normals {
@@ -86,7 +87,7 @@ ManhattanResult snapToManhattan(const cv::Mat& normals, const cv::Mat& image,
     throw Error("Manhattan normals: the image must be 8-bit RGB of the normal map's size");
   }
   if (!(options.thresholdDegrees > 0 && options.thresholdDegrees < 90)) {
-    throw Error("Manhattan normals: threshold " + std::to_string(options.thresholdDegrees) +
+    throw Error("Manhattan normals: threshold " + shortNumber(options.thresholdDegrees) +
                 " degrees must be in (0, 90)");
   }
   ManhattanResult result;

@@ -115,7 +115,8 @@ TEST_F(LightCli, InsertRejectsBadInputWithOneLine) {
   };
   const std::string out = " --out " + path("composite.png");
   const Case cases[] = {
-      {inputs() + " --at 0,0,0.5 --radius 0.6" + out, 1, "contain the camera"},
+      {inputs() + " --at 0,0,0.5 --radius 0.6" + out, 1,
+       "--radius 0.6 m: the sphere would contain the camera"},
       {inputs() + " --at 0,0,2.5" + out, 1, "inside the scene geometry"},
       {inputs() + " --at 0,0,1 --radius 0" + out, 2, "--radius"},
       {inputs() + " --at 0,0,1 --material glass" + out, 2, "--material"},

@@ -12,6 +12,7 @@
 #include "pipeline/core/atomic_file.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
+#include "pipeline/core/short_number.h"
 #include "tools/cli/options.h"
 #include "tools/rig/camera_session.h"
 #include "tools/rig/command.h"
@@ -117,7 +118,7 @@ int runCapture(int argc, char** argv) {
     }
   }
   if (!chosen) {
-    throw rig::Error("no synchronized pair within " + std::to_string(maxSkewMs) + " ms among " +
+    throw rig::Error("no synchronized pair within " + rig::shortNumber(maxSkewMs) + " ms among " +
                      std::to_string(topNs.size()) + " top and " + std::to_string(bottomNs.size()) +
                      " bottom frames");
   }

@@ -8,6 +8,7 @@
 #include "pipeline/core/color.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
+#include "pipeline/core/short_number.h"
 #include "pipeline/envlight/near_field_light.h"
 #include "pipeline/insert/sphere_insert.h"
 #include "tools/cli/options.h"
@@ -58,7 +59,7 @@ int runInsert(int argc, char** argv) {
   std::vector<rig::insert::Sphere> spheres;
   const auto add = [&](const Eigen::Vector3d& centre, rig::insert::Material kind) {
     if (centre.norm() <= radius) {
-      throw rig::Error("--radius " + std::to_string(radius) +
+      throw rig::Error("--radius " + rig::shortNumber(radius) +
                        " m: the sphere would contain the camera");
     }
     light.requireProbePoint(centre, radius);

@@ -6,6 +6,7 @@
 #include <thread>
 #include <vector>
 
+#include "pipeline/core/short_number.h"
 #include "tools/cli/options.h"
 #include "tools/rig/command.h"
 #include "tools/synth/synth.h"
@@ -13,6 +14,10 @@
 namespace {
 
 using rig::cli::UsageError;
+
+// --exposure bounds (see where they are checked).
+constexpr double kMinExposure = 1e-6;
+constexpr double kMaxExposure = 1e6;
 
 constexpr const char* kSummary =
     "Renders a deterministic procedural room (box or L-shaped, furniture, doors, windows, ceiling\n"
@@ -109,7 +114,7 @@ int runSynth(int argc, char** argv) {
       .value("size", "HxW", "equirect size of every image, W = 2H", "512x1024")
       .value("baseline", "M", "bottom camera at (0, M, 0) metres below the top one", "0.2")
       .value("exposure", "E",
-             "multiply radiance by E before sRGB encoding (default: auto, the "
+             "multiply radiance by E (1e-6 to 1e6) before sRGB encoding (default: auto, the "
              "90th percentile luminance of top.exr maps to sRGB 0.8)")
       .value("probe", "X,Y,Z",
              "illumination map at this point of the top camera frame; "
@@ -148,7 +153,18 @@ int runSynth(int argc, char** argv) {
   synth.width = size.width;
   synth.height = size.height;
   synth.baseline = options.positive("baseline");
-  if (options.has("exposure")) synth.exposure = options.positive("exposure");
+  if (options.has("exposure")) {
+    // The images are encoded in float: an exposure far outside what the automatic one picks
+    // (about 1-40 for these rooms) overflows to infinity or rounds every pixel to black, and the
+    // result would be a white or black image that looks like a valid render.
+    const double exposure = options.positive("exposure");
+    if (exposure < kMinExposure || exposure > kMaxExposure) {
+      throw UsageError("--exposure: " + options.text("exposure") + " is outside " +
+                       rig::shortNumber(kMinExposure) + " to " + rig::shortNumber(kMaxExposure) +
+                       " (the automatic exposure is about 1-40 for these rooms)");
+    }
+    synth.exposure = exposure;
+  }
   synth.probes = parseProbes(probeText);
   if (!probeText.empty() && synth.probes.empty()) throw UsageError("--probe: no point given");
   if (options.has("probe-size")) synth.probeHeight = options.equirectSize("probe-size").height;
