@@ -137,15 +137,15 @@ cv::Mat linear8BitTop(const Capture& capture, const ProcessResult& result) {
 // topLinear itself when off or none was found) and returns the 8-bit top the net is to see. The
 // floor is found from the depth's own normals, since RN-Net's come later; the reflection is
 // estimated on the 8-bit pair (what the net sees), also when a linear HDR top is given.
-cv::Mat takeOutFloorReflection(const Capture& capture, const ProcessOptions& options,
-                               ProcessResult& result) {
+cv::Mat takeOutFloorReflection(const Capture& capture, const cv::Mat& bottomLinear,
+                               const ProcessOptions& options, ProcessResult& result) {
   result.diffuseLinear = result.topLinear;
   if (options.floorReflection.strength <= 0.f) return capture.top;
   shading::FloorReflectionOptions reflectionOptions = options.floorReflection;
   reflectionOptions.threads = options.threads;
   const cv::Mat top8Linear = linear8BitTop(capture, result);
   result.floorReflection = shading::estimateFloorReflection(
-      top8Linear, srgbToLinear(capture.bottom), capture.baseline, result.depth.depth,
+      top8Linear, bottomLinear, capture.baseline, result.depth.depth,
       normalsFromDepth(result.depth.depth), reflectionOptions);
   if (result.floorReflection.reflection.empty()) return capture.top;
   const cv::Mat diffuse8Linear =
@@ -232,7 +232,11 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   // A glossy floor's mirror image of the room is taken out of the image before reflectance is
   // estimated (the light keeps it: it is light leaving the floor). Its time counts as the
   // envlight stage's.
-  const cv::Mat diffuseTop = takeOutFloorReflection(capture, options, result);
+  // The bottom linearised once for the two stages that read it.
+  const cv::Mat bottomLinear = options.floorReflection.strength > 0.f || options.glossCorrection
+                                   ? srgbToLinear(capture.bottom)
+                                   : cv::Mat();
+  const cv::Mat diffuseTop = takeOutFloorReflection(capture, bottomLinear, options, result);
   end("envlight");
 
   begin("rnnet");
@@ -319,9 +323,9 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     cpuStarted = processCpuSeconds();
     cv::Mat reflectanceSrgb;
     linearToSrgb8(result.reflectanceRefined).convertTo(reflectanceSrgb, CV_32F, 1.0 / 255.0);
-    result.gloss = refine::glossCorrection(linear8BitTop(capture, result),
-                                           srgbToLinear(capture.bottom), result.depth.depth,
-                                           reflectanceSrgb, capture.baseline, options.threads);
+    result.gloss =
+        refine::glossCorrection(linear8BitTop(capture, result), bottomLinear, result.depth.depth,
+                                reflectanceSrgb, capture.baseline, options.threads);
     result.reflectanceRefined = refine::applyGlossCorrection(result.reflectanceRefined,
                                                              result.gloss.factor, options.threads);
     end("gloss");
