@@ -50,6 +50,23 @@ sets=(
   "gloss-fit-spec-dark 29110 29113 512x1024 stereo dark specular"
   "gloss-fit-noir 49010 49013 512x1024 stereo noir specular"
   "gloss-fit-classroom 59010 59013 512x1024 stereo classroom specular"
+  # Session 25: two more five-room slices of every held-out style, never used before then.
+  # "third five" (seeds first+15..19) confirmed the shipped gloss corrector; "fourth five"
+  # (first+20..24) chose among refitted variants (pipeline/refine/README.md).
+  "third5-classic 9015 9019 512x1024 stereo classic matte"
+  "third5-dark 29015 29019 512x1024 stereo dark matte"
+  "third5-spec-classic 9115 9119 512x1024 stereo classic specular"
+  "third5-spec-dark 29115 29119 512x1024 stereo dark specular"
+  "third5-noir 49015 49019 512x1024 stereo noir specular"
+  "third5-classroom 59015 59019 512x1024 stereo classroom specular"
+  "third5-sun-noir 49115 49119 512x1024 stereo noir specular-sun"
+  "fourth5-classic 9020 9024 512x1024 stereo classic matte"
+  "fourth5-dark 29020 29024 512x1024 stereo dark matte"
+  "fourth5-spec-classic 9120 9124 512x1024 stereo classic specular"
+  "fourth5-spec-dark 29120 29124 512x1024 stereo dark specular"
+  "fourth5-noir 49020 49024 512x1024 stereo noir specular"
+  "fourth5-classroom 59020 59024 512x1024 stereo classroom specular"
+  "fourth5-sun-noir 49120 49124 512x1024 stereo noir specular-sun"
 )
 known=" $(for s in "${sets[@]}"; do echo -n "${s%% *} "; done)"
 for want in "$@"; do
