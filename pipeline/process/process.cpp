@@ -169,6 +169,30 @@ Eigen::Vector3d sideways(const Eigen::Vector3d& p) {
 
 }  // namespace
 
+bool glossCorrectionRuns(const ProcessOptions& options, bool depthGiven) {
+  switch (options.glossCorrection) {
+    case ProcessOptions::GlossMode::On:
+      return true;
+    case ProcessOptions::GlossMode::Off:
+      return false;
+    case ProcessOptions::GlossMode::Auto:
+      break;
+  }
+  return depthGiven || options.depth.matcher != depth::Matcher::Sgbm;
+}
+
+const char* glossModeName(ProcessOptions::GlossMode mode) {
+  switch (mode) {
+    case ProcessOptions::GlossMode::On:
+      return "on";
+    case ProcessOptions::GlossMode::Off:
+      return "off";
+    case ProcessOptions::GlossMode::Auto:
+      break;
+  }
+  return "auto";
+}
+
 std::vector<Eigen::Vector3d> automaticProbes(const cv::Mat& depth) {
   const Equirect grid = Equirect::of(depth);
   std::vector<Eigen::Vector3d> probes;
@@ -233,7 +257,8 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   // estimated (the light keeps it: it is light leaving the floor). Its time counts as the
   // envlight stage's.
   // The bottom linearised once for the two stages that read it.
-  const cv::Mat bottomLinear = options.floorReflection.strength > 0.f || options.glossCorrection
+  const bool glossCorrection = glossCorrectionRuns(options, !capture.depth.empty());
+  const cv::Mat bottomLinear = options.floorReflection.strength > 0.f || glossCorrection
                                    ? srgbToLinear(capture.bottom)
                                    : cv::Mat();
   const cv::Mat diffuseTop = takeOutFloorReflection(capture, bottomLinear, options, result);
@@ -315,7 +340,7 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   result.refineEnergy = refined.energy;
   result.refineDataShare = refined.dataShare;
   end("refine");
-  if (options.glossCorrection) {
+  if (glossCorrection) {
     // Timed on its own, inside the refinement's progress step. Both cameras' 8-bit images and
     // the 8-bit refined reflectance, as the weights were fitted on (an HDR top is in other units
     // than the bottom).

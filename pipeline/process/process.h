@@ -102,10 +102,12 @@ struct ProcessOptions {
   // The refined reflectance darkened where the two cameras disagree as glossy surfaces do
   // (pipeline/refine/gloss_correction.h). Chosen by a rule fixed beforehand (pipeline/refine/
   // README.md, "Gloss correction"): refined sMSE 0.973x on 30 held-out rig synth rooms, then
-  // 0.955x on 35 others; lrg360 bedroom and classroom in the README's table. Fitted and
-  // measured with the other defaults; with --floor-reflection, --coarse, --model none, --depth
-  // or the sgbm matcher it runs the same but was not measured.
-  bool glossCorrection = true;
+  // 0.955x on 35 others and 0.942x on 35 more; lrg360 bedroom and classroom in the README's
+  // table. Auto runs it except on the sgbm matcher's depth, where it makes the reflectance worse
+  // (1.18x on those last 35 rooms: that depth's noise warps the bottom image badly and reads as
+  // disagreement); see glossCorrectionRuns.
+  enum class GlossMode { Auto, On, Off };
+  GlossMode glossCorrection = GlossMode::Auto;
   // Illumination-map points (top camera frame, metres); empty = chosen automatically in free
   // space around the camera (see automaticProbes()).
   std::vector<Eigen::Vector3d> probes;
@@ -158,6 +160,14 @@ using Progress = std::function<void(const std::string& stage, int index, int cou
 // image / shading. Throws rig::Error for mismatched or malformed inputs (naming them).
 ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
                              const ProcessOptions& options, const Progress& progress = {});
+
+// Whether the gloss correction runs for these options: On and Off as set; Auto runs it unless the
+// depth comes from the sgbm matcher (depthGiven: a known depth replaces the matcher's, and the
+// correction helps with it: 0.915x with ground-truth depth on the same rooms).
+bool glossCorrectionRuns(const ProcessOptions& options, bool depthGiven);
+
+// "auto", "on" or "off".
+const char* glossModeName(ProcessOptions::GlossMode mode);
 
 // Points for illumination maps when none are given: on the horizon at four yaws (0, 90, 180,
 // 270 degrees), halfway to the scene surface in that direction but at least 0.5 m from the

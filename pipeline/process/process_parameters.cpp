@@ -37,7 +37,7 @@ const char* netBaseName(ProcessOptions::NetBase base) {
 
 }  // namespace
 
-nlohmann::json processParameters(const ProcessOptions& options, int imageRows) {
+nlohmann::json processParameters(const ProcessOptions& options, int imageRows, bool depthGiven) {
   const bool floorsOnly = options.unexplainedWhere == ProcessOptions::UnexplainedWhere::Floors;
   return {{"matcher", matcherName(options.depth.matcher)},
           {"threads", options.threads},
@@ -56,7 +56,8 @@ nlohmann::json processParameters(const ProcessOptions& options, int imageRows) {
             {"fresnel_f0", options.floorReflection.fresnelF0},
             {"edge_margin_px_at_512", options.floorReflection.edgeMarginPixels},
             {"for", options.floorReflectionForNet ? "all" : "refine"}}},
-          {"gloss_correction", options.glossCorrection},
+          {"gloss_correction", glossCorrectionRuns(options, depthGiven)},
+          {"gloss_correction_mode", glossModeName(options.glossCorrection)},
           {"gloss_weights", refine::glossWeightsSource()},
           {"refine",
            {{"lambda_reflectance", options.refine.lambdaReflectance},

@@ -9,9 +9,12 @@ namespace rig::process {
 
 // {"matcher", "threads", "sphere_radius_m", "map_height", "manhattan", "coarse",
 //  "net": {"base", "height", "mirror", "detail"}, "floor_reflection": {...},
-//  "gloss_correction", "gloss_weights", "refine": {...}} for a run on an image
-// imageRows high. Why one function: `rig process` and rigd both write result folders, and a
-// user comparing two of them must see every setting that changes the numbers in both.
-nlohmann::json processParameters(const ProcessOptions& options, int imageRows);
+//  "gloss_correction" (whether it ran), "gloss_correction_mode" (auto, on or off),
+//  "gloss_weights", "refine": {...}} for a run on an image imageRows high; depthGiven: the run
+//  had a known depth instead of the matcher's. Why one function: `rig process` and rigd both
+//  write result folders, and a user comparing two of them must see every setting that changes
+//  the numbers in both.
+nlohmann::json processParameters(const ProcessOptions& options, int imageRows,
+                                 bool depthGiven = false);
 
 }  // namespace rig::process

@@ -130,18 +130,28 @@ TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectanc
   EXPECT_LT(meanChange, 0.1) << "the average is far from a single run";
 }
 
-// The gloss correction is on by default: its factor map is written and listed, its time and
-// quality indicators recorded; `--gloss-correction off` leaves all of that out; another word is
+// The gloss correction is on by default (auto, with our matcher): its factor map is written and
+// listed, its time and quality indicators recorded; `--gloss-correction off`, and auto on the
+// sgbm matcher's depth, leave all of that out, while `on` runs it there too; another word is
 // refused in one line.
 TEST_F(ProcessCli, GlossCorrectionIsOnByDefaultAndOffLeavesNoTrace) {
-  for (const std::string mode : {"default", "off"}) {
-    const fs::path out = root_ / ("gloss_" + mode);
-    const std::string flag = mode == "default" ? "" : " --gloss-correction off";
-    const auto run = runRig("process " + pairArgs() + flag + " --quiet --out " + out.string());
+  struct Case {
+    std::string name, flags, mode;
+    bool on;
+  };
+  const Case cases[] = {{"default", "", "auto", true},
+                        {"off", " --gloss-correction off", "off", false},
+                        {"sgbm", " --matcher sgbm", "auto", false},
+                        {"sgbm_on", " --matcher sgbm --gloss-correction on", "on", true}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path out = root_ / ("gloss_" + c.name);
+    const auto run = runRig("process " + pairArgs() + c.flags + " --quiet --out " + out.string());
     ASSERT_EQ(run.exitCode, 0) << run.output;
     const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(out / "manifest.json"));
-    const bool on = mode == "default";
+    const bool on = c.on;
     EXPECT_EQ(manifest["parameters"]["gloss_correction"].get<bool>(), on);
+    EXPECT_EQ(manifest["parameters"]["gloss_correction_mode"].get<std::string>(), c.mode);
     EXPECT_EQ(manifest["parameters"]["gloss_weights"].get<std::string>(), "gloss-corrector-s24.pt");
     EXPECT_EQ(fs::exists(out / "gloss_factor.exr"), on);
     EXPECT_EQ(manifest["files"].contains("gloss_factor.exr"), on);
@@ -156,7 +166,8 @@ TEST_F(ProcessCli, GlossCorrectionIsOnByDefaultAndOffLeavesNoTrace) {
   const auto bad = runRig("process " + pairArgs() + " --gloss-correction maybe --quiet --out " +
                           (root_ / "gloss_bad").string());
   EXPECT_NE(bad.exitCode, 0);
-  EXPECT_NE(bad.output.find("--gloss-correction: 'maybe' is neither on nor off"), std::string::npos)
+  EXPECT_NE(bad.output.find("--gloss-correction: 'maybe' is not auto, on or off"),
+            std::string::npos)
       << bad.output;
   EXPECT_FALSE(fs::exists(root_ / "gloss_bad"));
 }

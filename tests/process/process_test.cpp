@@ -103,6 +103,8 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   EXPECT_EQ(defaults["coarse"], "net");
   EXPECT_EQ(defaults["net"]["base"], "depth");
   EXPECT_EQ(defaults["refine"]["unexplained_on"], "floors");
+  EXPECT_EQ(defaults["gloss_correction"], true);
+  EXPECT_EQ(defaults["gloss_correction_mode"], "auto");
   options.depth.matcher = depth::Matcher::Sgbm;
   options.mapHeight = 128;
   options.manhattanNormals = false;
@@ -117,6 +119,10 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   options.floorReflectionForNet = false;
   const nlohmann::json changed = processParameters(options, 512);
   EXPECT_EQ(changed["matcher"], "sgbm");
+  EXPECT_EQ(changed["gloss_correction"], false) << "auto is off on sgbm's depth";
+  EXPECT_EQ(changed["gloss_correction_mode"], "auto");
+  EXPECT_EQ(processParameters(options, 512, true)["gloss_correction"], true)
+      << "a known depth replaces sgbm's";
   EXPECT_EQ(changed["map_height"], 128);
   EXPECT_EQ(changed["manhattan"], false);
   EXPECT_EQ(changed["coarse"], "blend");
@@ -209,9 +215,9 @@ GlossRun glossRun(uint32_t seed, synth::RoomStyle style, bool specular, int rows
       rnnet::Model::load(rnnet::findShippedModel(rnnet::kShippedInt8Model, "gloss test"));
   ProcessOptions options;
   options.probes = {Eigen::Vector3d(0, 0, 0.5)};
-  EXPECT_TRUE(options.glossCorrection) << "on by default";
+  EXPECT_TRUE(glossCorrectionRuns(options, false)) << "on by default with our matcher";
   const ProcessResult on = processCapture(capture, &model, options);
-  options.glossCorrection = false;
+  options.glossCorrection = ProcessOptions::GlossMode::Off;
   const ProcessResult off = processCapture(capture, &model, options);
   EXPECT_TRUE(off.gloss.factor.empty());
   const cv::Mat truth = linearToSrgb8(rendered.top.reflectance);
@@ -223,6 +229,27 @@ GlossRun glossRun(uint32_t seed, synth::RoomStyle style, bool specular, int rows
       "seed %u: refined sMSE %.5f without, %.5f with the gloss correction (%.1f %% darkened)\n",
       seed, run.off, run.on, 100 * run.darkened);
   return run;
+}
+
+// Auto is on except on the sgbm matcher's depth (measured there: 1.18x the error without it);
+// an explicit mode wins over the matcher.
+TEST(ProcessGlossCorrection, AutoLeavesItOutOnlyOnSgbmDepth) {
+  using Mode = ProcessOptions::GlossMode;
+  ProcessOptions options;
+  EXPECT_EQ(options.glossCorrection, Mode::Auto);
+  EXPECT_TRUE(glossCorrectionRuns(options, false));
+  options.depth.matcher = depth::Matcher::Sgbm;
+  EXPECT_FALSE(glossCorrectionRuns(options, false));
+  EXPECT_TRUE(glossCorrectionRuns(options, true));
+  options.glossCorrection = Mode::On;
+  EXPECT_TRUE(glossCorrectionRuns(options, false));
+  options.depth.matcher = depth::Matcher::Sgm;
+  options.glossCorrection = Mode::Off;
+  EXPECT_FALSE(glossCorrectionRuns(options, false));
+  EXPECT_FALSE(glossCorrectionRuns(options, true));
+  EXPECT_STREQ(glossModeName(Mode::Auto), "auto");
+  EXPECT_STREQ(glossModeName(Mode::On), "on");
+  EXPECT_STREQ(glossModeName(Mode::Off), "off");
 }
 
 TEST(ProcessGlossCorrection, DarkensAGlossyNoirRoomsErrorAway) {

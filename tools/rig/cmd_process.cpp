@@ -99,10 +99,11 @@ int runProcess(int argc, char** argv) {
              std::to_string(rig::process::ProcessOptions().netHeight))
       .value("net-mirror", "on|off",
              "also run RN-Net on the mirror image and average the two (one more net run)", "on")
-      .value("gloss-correction", "on|off",
+      .value("gloss-correction", "auto|on|off",
              "darken the refined reflectance where the two cameras disagree as glossy surfaces "
-             "do (gloss_factor.exr)",
-             rig::process::ProcessOptions().glossCorrection ? "on" : "off")
+             "do (gloss_factor.exr); auto = on, except on the sgbm matcher's depth, where it was "
+             "measured to make the reflectance worse",
+             rig::process::glossModeName(rig::process::ProcessOptions().glossCorrection))
       .value("net-detail", "A",
              "put the full-size image's detail back into the net's enlarged reflectance, "
              "(image / image at the net's size)^A; 0 = plain enlargement",
@@ -219,10 +220,16 @@ int runProcess(int argc, char** argv) {
   }
   settings.netMirror = netMirror == "on";
   const std::string gloss = options.text("gloss-correction");
-  if (gloss != "on" && gloss != "off") {
-    throw rig::cli::UsageError("--gloss-correction: '" + gloss + "' is neither on nor off");
+  using GlossMode = rig::process::ProcessOptions::GlossMode;
+  if (gloss == "auto") {
+    settings.glossCorrection = GlossMode::Auto;
+  } else if (gloss == "on") {
+    settings.glossCorrection = GlossMode::On;
+  } else if (gloss == "off") {
+    settings.glossCorrection = GlossMode::Off;
+  } else {
+    throw rig::cli::UsageError("--gloss-correction: '" + gloss + "' is not auto, on or off");
   }
-  settings.glossCorrection = gloss == "on";
   const double netDetail = options.number("net-detail");
   if (!(netDetail >= 0.0 && netDetail <= 2.0))
     throw rig::cli::UsageError("--net-detail must be 0..2");
@@ -344,7 +351,8 @@ int runProcess(int argc, char** argv) {
     }
   }
   if (model) inputs["model"] = {{"path", modelPath}, {"sha256", rig::sha256OfFile(modelPath)}};
-  nlohmann::json parameters = rig::process::processParameters(settings, capture.top.rows);
+  nlohmann::json parameters =
+      rig::process::processParameters(settings, capture.top.rows, !capture.depth.empty());
   parameters["baseline_m"] = capture.baseline;
   write.manifest = {
       {"format", "rig-process-result"},
