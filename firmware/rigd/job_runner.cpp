@@ -224,7 +224,8 @@ JobOutcome JobRunner::process(const std::string& name) {
       options.shading.threads = settings_.threads;
       options.refine.threads = settings_.threads;
       options.shading.probeSpacing = settings_.shadingProbeSpacing;
-      processing.update(process::processParameters(options, capture.top.rows));
+      processing.update(
+          process::processParameters(options, capture.top.rows, !capture.depth.empty()));
       const process::ProcessResult result = process::processCapture(capture, model_.get(), options);
       staging = store_.with([&](storage::CaptureStore& s) { return s.beginResult(name); });
       process::WriteOptions write;

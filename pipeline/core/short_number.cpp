@@ -1,3 +1,4 @@
+// rig::shortNumber: numbers in messages, six significant digits.
 #include "pipeline/core/short_number.h"
 
 #include <cstdio>

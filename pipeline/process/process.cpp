@@ -137,6 +137,7 @@ cv::Mat linear8BitTop(const Capture& capture, const ProcessResult& result) {
 // topLinear itself when off or none was found) and returns the 8-bit top the net is to see. The
 // floor is found from the depth's own normals, since RN-Net's come later; the reflection is
 // estimated on the 8-bit pair (what the net sees), also when a linear HDR top is given.
+// bottomLinear: the 8-bit bottom linearised; may be empty when the reflection is off.
 cv::Mat takeOutFloorReflection(const Capture& capture, const cv::Mat& bottomLinear,
                                const ProcessOptions& options, ProcessResult& result) {
   result.diffuseLinear = result.topLinear;
@@ -253,14 +254,13 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
       options.probes.empty() ? automaticProbes(result.depth.depth) : options.probes;
   for (const Eigen::Vector3d& point : points) light.requireProbePoint(point, 0.05);
 
+  // The bottom linearised once: here when the floor reflection reads it, else in the gloss
+  // correction's stage (so each stage's time is its own).
+  cv::Mat bottomLinear;
+  if (options.floorReflection.strength > 0.f) bottomLinear = srgbToLinear(capture.bottom);
   // A glossy floor's mirror image of the room is taken out of the image before reflectance is
   // estimated (the light keeps it: it is light leaving the floor). Its time counts as the
   // envlight stage's.
-  // The bottom linearised once for the two stages that read it.
-  const bool glossCorrection = glossCorrectionRuns(options, !capture.depth.empty());
-  const cv::Mat bottomLinear = options.floorReflection.strength > 0.f || glossCorrection
-                                   ? srgbToLinear(capture.bottom)
-                                   : cv::Mat();
   const cv::Mat diffuseTop = takeOutFloorReflection(capture, bottomLinear, options, result);
   end("envlight");
 
@@ -340,12 +340,13 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
   result.refineEnergy = refined.energy;
   result.refineDataShare = refined.dataShare;
   end("refine");
-  if (glossCorrection) {
+  if (glossCorrectionRuns(options, !capture.depth.empty())) {
     // Timed on its own, inside the refinement's progress step. Both cameras' 8-bit images and
     // the 8-bit refined reflectance, as the weights were fitted on (an HDR top is in other units
     // than the bottom).
     started = Clock::now();
     cpuStarted = processCpuSeconds();
+    if (bottomLinear.empty()) bottomLinear = srgbToLinear(capture.bottom);
     cv::Mat reflectanceSrgb;
     linearToSrgb8(result.reflectanceRefined).convertTo(reflectanceSrgb, CV_32F, 1.0 / 255.0);
     result.gloss =

@@ -14,7 +14,6 @@ namespace rig::process {
 //  had a known depth instead of the matcher's. Why one function: `rig process` and rigd both
 //  write result folders, and a user comparing two of them must see every setting that changes
 //  the numbers in both.
-nlohmann::json processParameters(const ProcessOptions& options, int imageRows,
-                                 bool depthGiven = false);
+nlohmann::json processParameters(const ProcessOptions& options, int imageRows, bool depthGiven);
 
 }  // namespace rig::process

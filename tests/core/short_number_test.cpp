@@ -1,3 +1,4 @@
+// rig::shortNumber prints numbers as a user would type them.
 #include "pipeline/core/short_number.h"
 
 #include <cmath>

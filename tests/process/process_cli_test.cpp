@@ -132,32 +132,34 @@ TEST_F(ProcessCli, TheMirroredNetRunIsOnByDefaultRecordedAndChangesTheReflectanc
 
 // The gloss correction is on by default (auto, with our matcher): its factor map is written and
 // listed, its time and quality indicators recorded; `--gloss-correction off`, and auto on the
-// sgbm matcher's depth, leave all of that out, while `on` runs it there too; another word is
-// refused in one line.
+// sgbm matcher's depth, leave all of that out, while `on` (or a known depth) runs it there too;
+// another word is refused in one line.
 TEST_F(ProcessCli, GlossCorrectionIsOnByDefaultAndOffLeavesNoTrace) {
   struct Case {
     std::string name, flags, mode;
     bool on;
   };
-  const Case cases[] = {{"default", "", "auto", true},
-                        {"off", " --gloss-correction off", "off", false},
-                        {"sgbm", " --matcher sgbm", "auto", false},
-                        {"sgbm_on", " --matcher sgbm --gloss-correction on", "on", true}};
+  const Case cases[] = {
+      {"default", "", "auto", true},
+      {"off", " --gloss-correction off", "off", false},
+      {"sgbm", " --matcher sgbm", "auto", false},
+      {"sgbm_on", " --matcher sgbm --gloss-correction on", "on", true},
+      // A known depth replaces sgbm's, and auto runs the correction on it.
+      {"sgbm_depth", " --matcher sgbm --depth " + room("depth.exr"), "auto", true}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const fs::path out = root_ / ("gloss_" + c.name);
     const auto run = runRig("process " + pairArgs() + c.flags + " --quiet --out " + out.string());
     ASSERT_EQ(run.exitCode, 0) << run.output;
     const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(out / "manifest.json"));
-    const bool on = c.on;
-    EXPECT_EQ(manifest["parameters"]["gloss_correction"].get<bool>(), on);
+    EXPECT_EQ(manifest["parameters"]["gloss_correction"].get<bool>(), c.on);
     EXPECT_EQ(manifest["parameters"]["gloss_correction_mode"].get<std::string>(), c.mode);
     EXPECT_EQ(manifest["parameters"]["gloss_weights"].get<std::string>(), "gloss-corrector-s24.pt");
-    EXPECT_EQ(fs::exists(out / "gloss_factor.exr"), on);
-    EXPECT_EQ(manifest["files"].contains("gloss_factor.exr"), on);
-    EXPECT_EQ(manifest["seconds"].contains("gloss"), on);
-    EXPECT_EQ(manifest["quality"].contains("gloss_darkened_share"), on);
-    if (on) {
+    EXPECT_EQ(fs::exists(out / "gloss_factor.exr"), c.on);
+    EXPECT_EQ(manifest["files"].contains("gloss_factor.exr"), c.on);
+    EXPECT_EQ(manifest["seconds"].contains("gloss"), c.on);
+    EXPECT_EQ(manifest["quality"].contains("gloss_darkened_share"), c.on);
+    if (c.on) {
       const cv::Mat factor = rig::readExr((out / "gloss_factor.exr").string());
       EXPECT_EQ(factor.size(), rig::readExr((out / "depth.exr").string()).size());
       EXPECT_TRUE(cv::checkRange(factor, true, nullptr, 1e-3, 1e3)) << "not a positive factor";

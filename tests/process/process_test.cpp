@@ -97,7 +97,7 @@ TEST(AutomaticProbes, HalfwayToTheSurfaceOnTheHorizon) {
 // The manifest's record follows every setting that changes the numbers, not the defaults.
 TEST(ProcessParameters, RecordWhatTheRunUsed) {
   ProcessOptions options;
-  const nlohmann::json defaults = processParameters(options, 512);
+  const nlohmann::json defaults = processParameters(options, 512, false);
   EXPECT_EQ(defaults["matcher"], "sgm");
   EXPECT_EQ(defaults["map_height"], 512);
   EXPECT_EQ(defaults["coarse"], "net");
@@ -117,7 +117,7 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   options.unexplainedWhere = ProcessOptions::UnexplainedWhere::Everywhere;
   options.floorReflection.strength = 0.5f;
   options.floorReflectionForNet = false;
-  const nlohmann::json changed = processParameters(options, 512);
+  const nlohmann::json changed = processParameters(options, 512, false);
   EXPECT_EQ(changed["matcher"], "sgbm");
   EXPECT_EQ(changed["gloss_correction"], false) << "auto is off on sgbm's depth";
   EXPECT_EQ(changed["gloss_correction_mode"], "auto");

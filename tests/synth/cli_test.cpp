@@ -69,9 +69,9 @@ TEST_F(SynthCli, BadSizeSeedBaselineAndProbeAreRefused) {
   expectRefused("--frobnicate 3", "--frobnicate");
   expectRefused("--sun-tall-window", "--sun-tall-window needs --sun");
   // Accepted before: 1e300 overflowed the float images and wrote an all-white room.
-  expectRefused("--exposure 1e300", "--exposure: 1e300 is outside 1e-06 to 1e+06");
+  expectRefused("--exposure 1e300", "--exposure: 1e300 is outside 1e-6 to 1e6");
   expectRefused("--exposure 1e-9", "--exposure: 1e-9 is outside");
-  expectRefused("--exposure 0", "--exposure");
+  expectRefused("--exposure 0", "--exposure: must be > 0");
 }
 
 TEST_F(SynthCli, UnwritableOutputIsRefusedBeforeRendering) {

@@ -11,6 +11,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/core/normal_codec.h"
+#include "pipeline/core/short_number.h"
 #include "pipeline/process/process.h"
 #include "pipeline/process/process_parameters.h"
 #include "pipeline/process/result_writer.h"
@@ -21,12 +22,8 @@
 
 namespace {
 
-// A default value for the help text, as written on a command line ("1.5", not "1.500000").
-std::string shortNumber(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+// Help-text defaults are written as on a command line ("1.5", not "1.500000").
+using rig::shortNumber;
 
 std::vector<Eigen::Vector3d> parseProbes(const std::string& text) {
   std::vector<Eigen::Vector3d> points;
@@ -69,7 +66,7 @@ int runProcess(int argc, char** argv) {
       "DIR.partial, renamed when complete): depth.exr/png, confidence.exr, points.ply, "
       "normal.exr/png, reflectance.exr/png (coarse), reflectance_refined.exr/png, "
       "shading_initial.exr, shading.exr/png (refined), floor_reflection.exr (when taken out), "
-      "gloss_factor.exr (when on: the gloss correction's factor on the refined reflectance), "
+      "gloss_factor.exr (when the gloss correction runs: its factor on the refined reflectance), "
       "light_<i>.exr/png, insert_<i>.png, "
       "preview.png (contact sheet of everything) and manifest.json (inputs and checksums, "
       "parameters, software version, seconds per stage, quality indicators).");

@@ -6,7 +6,6 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/core/short_number.h"
 #include "tools/cli/options.h"
 #include "tools/rig/command.h"
 #include "tools/synth/synth.h"
@@ -15,9 +14,12 @@ namespace {
 
 using rig::cli::UsageError;
 
-// --exposure bounds (see where they are checked).
+// --exposure bounds: the images are encoded in float, and an exposure far outside what the
+// automatic one picks (about 1-40 for these rooms) overflows to infinity or rounds every pixel
+// to black, a white or black image that would look like a valid render.
 constexpr double kMinExposure = 1e-6;
 constexpr double kMaxExposure = 1e6;
+constexpr const char* kExposureRange = "1e-6 to 1e6";
 
 constexpr const char* kSummary =
     "Renders a deterministic procedural room (box or L-shaped, furniture, doors, windows, ceiling\n"
@@ -154,13 +156,9 @@ int runSynth(int argc, char** argv) {
   synth.height = size.height;
   synth.baseline = options.positive("baseline");
   if (options.has("exposure")) {
-    // The images are encoded in float: an exposure far outside what the automatic one picks
-    // (about 1-40 for these rooms) overflows to infinity or rounds every pixel to black, and the
-    // result would be a white or black image that looks like a valid render.
     const double exposure = options.positive("exposure");
     if (exposure < kMinExposure || exposure > kMaxExposure) {
-      throw UsageError("--exposure: " + options.text("exposure") + " is outside " +
-                       rig::shortNumber(kMinExposure) + " to " + rig::shortNumber(kMaxExposure) +
+      throw UsageError("--exposure: " + options.text("exposure") + " is outside " + kExposureRange +
                        " (the automatic exposure is about 1-40 for these rooms)");
     }
     synth.exposure = exposure;

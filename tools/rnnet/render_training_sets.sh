@@ -8,7 +8,8 @@
 #   --list   print the sets and their render_dataset.sh arguments, render nothing
 # Render times per room at 512x1024 measured here in session 9 (2 cores, while other work ran):
 # classic specular 11 s, noir 17 s, classroom 33 s, plus about 1 s of stereo depth; 256x512 takes
-# about a quarter. All of it (about 1550 training rooms, 112 held-out ones): 2-3 hours.
+# about a quarter. All of it (2156 rooms at 256x512, 226 held-out and fit rooms at 512x1024, as of
+# session 25): 3-4 hours.
 set -euo pipefail
 rig=${1:?rig binary}; root=${2:?output root}; shift 2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -50,9 +51,10 @@ sets=(
   "gloss-fit-spec-dark 29110 29113 512x1024 stereo dark specular"
   "gloss-fit-noir 49010 49013 512x1024 stereo noir specular"
   "gloss-fit-classroom 59010 59013 512x1024 stereo classroom specular"
-  # Session 25: two more five-room slices of every held-out style, never used before then.
-  # "third five" (seeds first+15..19) confirmed the shipped gloss corrector; "fourth five"
-  # (first+20..24) chose among refitted variants (pipeline/refine/README.md).
+  # Session 25: two more five-room slices of every held-out style (pipeline/refine/README.md).
+  # "third five" (seeds first+15..19) confirmed the shipped gloss corrector; five of its styles'
+  # seeds lie inside the 20-room heldout-*-512 sets above. "fourth five" (first+20..24, never
+  # rendered before) chose among refitted variants.
   "third5-classic 9015 9019 512x1024 stereo classic matte"
   "third5-dark 29015 29019 512x1024 stereo dark matte"
   "third5-spec-classic 9115 9119 512x1024 stereo classic specular"
