@@ -182,18 +182,6 @@ bool glossCorrectionRuns(const ProcessOptions& options, bool depthGiven) {
   return depthGiven || options.depth.matcher != depth::Matcher::Sgbm;
 }
 
-const char* glossModeName(ProcessOptions::GlossMode mode) {
-  switch (mode) {
-    case ProcessOptions::GlossMode::On:
-      return "on";
-    case ProcessOptions::GlossMode::Off:
-      return "off";
-    case ProcessOptions::GlossMode::Auto:
-      break;
-  }
-  return "auto";
-}
-
 std::vector<Eigen::Vector3d> automaticProbes(const cv::Mat& depth) {
   const Equirect grid = Equirect::of(depth);
   std::vector<Eigen::Vector3d> probes;

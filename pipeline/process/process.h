@@ -166,9 +166,6 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
 // correction helps with it: 0.915x with ground-truth depth on the same rooms).
 bool glossCorrectionRuns(const ProcessOptions& options, bool depthGiven);
 
-// "auto", "on" or "off".
-const char* glossModeName(ProcessOptions::GlossMode mode);
-
 // Points for illumination maps when none are given: on the horizon at four yaws (0, 90, 180,
 // 270 degrees), halfway to the scene surface in that direction but at least 0.5 m from the
 // camera where the room allows; points without such room are skipped.

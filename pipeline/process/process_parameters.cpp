@@ -37,6 +37,18 @@ const char* netBaseName(ProcessOptions::NetBase base) {
 
 }  // namespace
 
+const char* glossModeName(ProcessOptions::GlossMode mode) {
+  switch (mode) {
+    case ProcessOptions::GlossMode::On:
+      return "on";
+    case ProcessOptions::GlossMode::Off:
+      return "off";
+    case ProcessOptions::GlossMode::Auto:
+      break;
+  }
+  return "auto";
+}
+
 nlohmann::json processParameters(const ProcessOptions& options, int imageRows, bool depthGiven) {
   const bool floorsOnly = options.unexplainedWhere == ProcessOptions::UnexplainedWhere::Floors;
   return {{"matcher", matcherName(options.depth.matcher)},

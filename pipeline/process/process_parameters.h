@@ -16,4 +16,7 @@ namespace rig::process {
 //  the numbers in both.
 nlohmann::json processParameters(const ProcessOptions& options, int imageRows, bool depthGiven);
 
+// The gloss correction's mode as the manifest and --gloss-correction spell it: "auto", "on", "off".
+const char* glossModeName(ProcessOptions::GlossMode mode);
+
 }  // namespace rig::process

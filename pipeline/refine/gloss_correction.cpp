@@ -152,11 +152,9 @@ cv::Mat glossFeatures(const cv::Mat& topLinear, const cv::Mat& bottomLinear, con
 
   // A depth that is not finite (possible from a --depth file) is a hole, as 0 is: what the fit
   // saw for pixels without depth.
-  cv::Mat holesZero = depth.clone();
-  cv::patchNaNs(holesZero, 0.0);
-  holesZero.setTo(0.f, holesZero == std::numeric_limits<float>::infinity());
-  holesZero.setTo(0.f, holesZero == -std::numeric_limits<float>::infinity());
-  const cv::Mat& depthMetres = holesZero;
+  // (|NaN| < inf is false, so one mask keeps exactly the finite values.)
+  cv::Mat depthMetres = cv::Mat::zeros(depth.size(), CV_32F);
+  depth.copyTo(depthMetres, cv::abs(depth) < std::numeric_limits<float>::infinity());
 
   const cv::Mat topLuminance = channelMean(topLinear);
   const cv::Mat top = blurred(topLuminance, sigma);
