@@ -106,9 +106,14 @@ void requireLightInputs(const cv::Mat& linearRgb, const cv::Mat& depth) {
   if (depth.type() != CV_32FC1) throw Error("depth map: expected one float channel");
 }
 
-NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth)
+NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth,
+                               const CloudOptions& cloud)
     : capture_(Equirect::of(depth)) {
   requireLightInputs(linearRgb, depth);
+  if (cloud.sheetLightsPerEdge < 0 || !(cloud.sheetDepthRatio > 1.f) ||
+      !std::isfinite(cloud.sheetDepthRatio)) {
+    throw Error("occlusion sheet: lights per edge must be >= 0 and the depth ratio above 1");
+  }
   depth_ = depth.clone();
   const int w = depth.cols;
   const int h = depth.rows;
@@ -143,13 +148,12 @@ NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth)
     }
   }
   if (x_.empty()) throw Error("depth map: no valid depth (all pixels are 0, NaN or inf)");
+  captureLights_ = x_.size();
   linkSurfaceNeighbours();
+  if (cloud.sheetLightsPerEdge > 0) addOcclusionSheet(cloud);
 }
 
-void NearFieldLight::linkSurfaceNeighbours() {
-  // Neighbours whose depths differ by more than this are taken to be on different surfaces
-  // (an occlusion edge), so no splat stretches across the gap between them.
-  constexpr float kSameSurfaceRatio = 1.1f;
+std::vector<uint32_t> NearFieldLight::captureLightOfPixel() const {
   const int w = depth_.cols;
   const int h = depth_.rows;
   std::vector<uint32_t> lightAt(static_cast<size_t>(w) * h, kNoTexel);
@@ -160,6 +164,59 @@ void NearFieldLight::linkSurfaceNeighbours() {
       if (d[u] > 0.f && std::isfinite(d[u])) lightAt[static_cast<size_t>(v) * w + u] = next++;
     }
   }
+  return lightAt;
+}
+
+void NearFieldLight::addOcclusionSheet(const CloudOptions& cloud) {
+  const int w = depth_.cols;
+  const int h = depth_.rows;
+  const std::vector<uint32_t> lightAt = captureLightOfPixel();
+  const float ratio = cloud.sheetDepthRatio;
+  const int perEdge = cloud.sheetLightsPerEdge;
+  const auto join = [&](uint32_t a, uint32_t b, float depthA, float depthB) {
+    if (a == kNoTexel || b == kNoTexel) return;
+    if (depthA <= ratio * depthB && depthB <= ratio * depthA) return;
+    cv::Vec3f colour;
+    for (int c = 0; c < 3; ++c) colour[c] = std::min(colors_[a][c], colors_[b][c]);
+    for (int k = 1; k <= perEdge; ++k) {
+      const float t = static_cast<float>(k) / static_cast<float>(perEdge + 1);
+      x_.push_back(x_[a] + t * (x_[b] - x_[a]));
+      y_.push_back(y_[a] + t * (y_[b] - y_[a]));
+      z_.push_back(z_[a] + t * (z_[b] - z_[a]));
+      colors_.push_back(colour);
+      extentV_.push_back(0.f);
+      extentH_.push_back(0.f);
+    }
+  };
+  // Right, down, down-right and down-left neighbours; columns wrap at the seam.
+  for (int v = 0; v < h; ++v) {
+    const float* d = depth_.ptr<float>(v);
+    const float* below = v + 1 < h ? depth_.ptr<float>(v + 1) : nullptr;
+    for (int u = 0; u < w; ++u) {
+      const uint32_t i = lightAt[static_cast<size_t>(v) * w + u];
+      if (i == kNoTexel) continue;
+      const int right = u + 1 < w ? u + 1 : 0;
+      const int left = u > 0 ? u - 1 : w - 1;
+      join(i, lightAt[static_cast<size_t>(v) * w + right], d[u], d[right]);
+      if (!below) continue;
+      const size_t row = static_cast<size_t>(v + 1) * w;
+      join(i, lightAt[row + u], d[u], below[u]);
+      join(i, lightAt[row + right], d[u], below[right]);
+      join(i, lightAt[row + left], d[u], below[left]);
+    }
+  }
+  // Sheet lights are not capture pixels: no surface neighbours, so they never splat.
+  rightOf_.resize(x_.size(), kNoTexel);
+  downOf_.resize(x_.size(), kNoTexel);
+}
+
+void NearFieldLight::linkSurfaceNeighbours() {
+  // Neighbours whose depths differ by more than this are taken to be on different surfaces
+  // (an occlusion edge), so no splat stretches across the gap between them.
+  constexpr float kSameSurfaceRatio = 1.1f;
+  const int w = depth_.cols;
+  const int h = depth_.rows;
+  const std::vector<uint32_t> lightAt = captureLightOfPixel();
   rightOf_.assign(x_.size(), kNoTexel);
   downOf_.assign(x_.size(), kNoTexel);
   const auto sameSurface = [&](float a, float b) {

@@ -22,6 +22,23 @@ struct MapOptions {
   int maxSplatTexels = 16;
 };
 
+// How the capture's pixels become lights.
+struct CloudOptions {
+  // Extra lights spanning each occlusion edge of the capture: between neighbouring pixels
+  // (along rows, columns and both diagonals) whose depths differ by more than
+  // `sheetDepthRatio`, `sheetLightsPerEdge` lights evenly spaced on the segment joining them,
+  // each channel the darker of the two pixels'. A map point off the camera centre sees behind
+  // foreground edges, where the capture has no light; without the sheet the nearest fill
+  // spreads into that gap whatever lands next to it, and farther light shows through it. The
+  // darker colour was measured best of darker, farther and a capped farther against rendered
+  // shading: the farther side's colour makes a window or lamp behind an edge into a wall of
+  // light (pipeline/shading/README.md, "Occlusion sheet"). Seen from the camera centre a sheet
+  // light can cover the farther pixel of its edge, so maps there no longer repeat the capture
+  // exactly. 0 = no sheet.
+  int sheetLightsPerEdge = 0;
+  float sheetDepthRatio = 1.05f;
+};
+
 // Built once per capture and reused for many maps: the point cloud is kept as flat arrays in
 // capture order so the per-map pass reads memory linearly.
 class NearFieldLight {
@@ -29,7 +46,7 @@ class NearFieldLight {
   // linearRgb: CV_32FC3 linear radiance of the top image; depth: CV_32F radial metres of the same
   // W = 2H size, 0 or non-finite = no light there. Throws rig::Error for mismatched sizes, a
   // non-2:1 image, or a depth map without a single valid pixel.
-  NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth);
+  NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth, const CloudOptions& cloud = {});
 
   // Throws rig::Error unless `at` is finite, at least `minDistanceFromCamera` metres from the
   // camera centre and in free space: nearer the camera than the scene depth in its direction
@@ -52,7 +69,9 @@ class NearFieldLight {
   cv::Mat nearestLightIndex(const Eigen::Vector3d& at, cv::Size size,
                             const MapOptions& options = {}) const;
 
+  // All lights, the occlusion sheet's included (they follow the capture pixels' lights).
   size_t lightCount() const { return x_.size(); }
+  size_t sheetLightCount() const { return x_.size() - captureLights_; }
   Eigen::Vector3f lightPosition(size_t i) const { return {x_[i], y_[i], z_[i]}; }
   Eigen::Vector3f lightColor(size_t i) const {
     return {colors_[i][0], colors_[i][1], colors_[i][2]};
@@ -68,6 +87,11 @@ class NearFieldLight {
   // For each light, the light of the capture pixel right of / below it when both lie on one
   // surface (else kNoTexel): the splat footprint follows the surface's foreshortening.
   void linkSurfaceNeighbours();
+  // Appends CloudOptions' occlusion sheet (after linkSurfaceNeighbours: sheet lights never
+  // splat, they have no surface neighbours and no extent).
+  void addOcclusionSheet(const CloudOptions& cloud);
+  // Per capture pixel (row-major), the index of its light, or kNoTexel where it has no depth.
+  std::vector<uint32_t> captureLightOfPixel() const;
 
   Equirect capture_;
   cv::Mat depth_;
@@ -78,6 +102,7 @@ class NearFieldLight {
   std::vector<float> extentV_, extentH_;
   std::vector<cv::Vec3f> colors_;
   std::vector<uint32_t> rightOf_, downOf_;
+  size_t captureLights_ = 0;  // lights [0, captureLights_) are capture pixels
 };
 
 // Validates the pair used to build a light and prints nothing: the same checks as the

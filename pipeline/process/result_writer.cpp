@@ -67,6 +67,7 @@ nlohmann::json qualityIndicators(const ProcessResult& result) {
   q["manhattan_snapped_share"] = result.manhattanShare;
   q["shading_probes"] = result.shadingStats.probes;
   q["shading_fallback_pixels"] = result.shadingStats.fallbackPixels;
+  q["shading_sheet_lights"] = result.shadingStats.sheetLights;
   q["floor_height_m"] = result.floorReflection.floorHeight;
   q["floor_reflection_gain"] = result.floorReflection.gain;
   q["floor_reflection_share"] = result.floorReflection.reflectedShare;

@@ -84,11 +84,11 @@ Probe findProbe(const cv::Mat& points, const cv::Mat& depth, const cv::Mat& norm
 }  // namespace
 
 envlight::NearFieldLight blockAveragedLight(const cv::Mat& linearRgb, const cv::Mat& depth,
-                                            int lightHeight) {
+                                            int lightHeight, const envlight::CloudOptions& cloud) {
   envlight::requireLightInputs(linearRgb, depth);
   int factor = std::max(1, depth.rows / std::max(1, lightHeight));
   while (depth.rows % factor != 0) --factor;
-  if (factor == 1) return envlight::NearFieldLight(linearRgb, depth);
+  if (factor == 1) return envlight::NearFieldLight(linearRgb, depth, cloud);
   const int h = depth.rows / factor;
   const int w = depth.cols / factor;
   cv::Mat colour(h, w, CV_32FC3, cv::Scalar::all(0));
@@ -113,7 +113,7 @@ envlight::NearFieldLight blockAveragedLight(const cv::Mat& linearRgb, const cv::
       colour.at<cv::Vec3f>(bv, bu) = cv::Vec3f(colourSum / count);
     }
   }
-  return envlight::NearFieldLight(colour, blockDepth);
+  return envlight::NearFieldLight(colour, blockDepth, cloud);
 }
 
 Eigen::Vector3d probePoint(const envlight::NearFieldLight& light, const Eigen::Vector3f& point,
@@ -145,7 +145,11 @@ cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
                    const ShadingOptions& options, ShadingStats* stats) {
   requireInputs(linearRgb, depth, normals);
   requireOptions(options);
-  const envlight::NearFieldLight light = blockAveragedLight(linearRgb, depth, options.lightHeight);
+  envlight::CloudOptions cloud;
+  cloud.sheetLightsPerEdge = options.occlusionSheetLights;
+  cloud.sheetDepthRatio = options.occlusionSheetRatio;
+  const envlight::NearFieldLight light =
+      blockAveragedLight(linearRgb, depth, options.lightHeight, cloud);
   const cv::Mat points = pointMapFromDepth(depth);
   const int w = depth.cols;
   const int h = depth.rows;
@@ -294,6 +298,7 @@ cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
     stats->fallbackPixels = static_cast<int>(fallback.size());
     stats->fallbackProbes = groups;
     stats->lightCount = static_cast<int>(light.lightCount());
+    stats->sheetLights = static_cast<int>(light.sheetLightCount());
   }
   return shading;
 }

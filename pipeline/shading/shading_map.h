@@ -30,6 +30,14 @@ struct ShadingOptions {
   // the CPU of spacing / 4 on the lrg360 scenes, at -0.2 to +0.9 points of error at the fallback
   // pixels, pipeline/shading/README.md).
   int fallbackCell = 0;
+  // The probes' light closes the capture's occlusion edges with this many lights per edge
+  // (envlight::CloudOptions), in the darker side's colour; 0 = off. Off by default: 4 brings the
+  // shading nearer rig synth's ground truth (fast vs GT 0.226 -> 0.163 relative L1 on seeds 1-6
+  // and big1), but end to end the refined reflectance it was meant for moved by only 0.997 on 35
+  // held-out rooms, short of the 0.995 its rule asked, at twice the stage's time (README.md,
+  // "Occlusion sheet").
+  int occlusionSheetLights = 0;
+  float occlusionSheetRatio = 1.05f;
   int threads = 2;
 };
 
@@ -37,7 +45,8 @@ struct ShadingStats {
   int probes = 0;          // grid probes evaluated
   int fallbackPixels = 0;  // pixels no grid probe represents
   int fallbackProbes = 0;  // probes computed for them
-  int lightCount = 0;      // lights in the block-averaged cloud
+  int lightCount = 0;      // lights in the block-averaged cloud, its occlusion sheet included
+  int sheetLights = 0;     // of which the occlusion sheet's
 };
 
 // linearRgb: CV_32FC3 linear radiance (the top image, which is also the light); depth: CV_32F
@@ -50,7 +59,8 @@ cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
 // The light the probes see: linearRgb and depth averaged over f x f blocks (valid pixels only),
 // f the largest divisor of the height with height / f >= lightHeight.
 envlight::NearFieldLight blockAveragedLight(const cv::Mat& linearRgb, const cv::Mat& depth,
-                                            int lightHeight);
+                                            int lightHeight,
+                                            const envlight::CloudOptions& cloud = {});
 
 // Where the map of a surface point is taken: lifted by `offset` x depth along its normal, or,
 // when that lands behind the light's own surface, pulled towards the camera instead; always a

@@ -215,5 +215,82 @@ TEST(NearFieldLight, RejectsBadInputs) {
   }
 }
 
+// A bright lamp (a square 1.2 m ahead) in front of a dim room (a sphere of 4 m).
+constexpr float kLampZ = 1.2f, kLampHalf = 0.25f, kLampRadiance = 10.f, kRoomRadiance = 0.2f;
+struct LampScene {
+  cv::Mat linear, depth;
+};
+LampScene lampScene(int height) {
+  const Equirect grid(2 * height, height);
+  LampScene scene{cv::Mat(height, 2 * height, CV_32FC3), cv::Mat(height, 2 * height, CV_32F)};
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < 2 * height; ++u) {
+      const Eigen::Vector3d d = grid.direction(u, v);
+      const double t = d.z() > 1e-9 ? kLampZ / d.z() : 0.0;
+      const bool lamp =
+          t > 0 && std::abs(t * d.x()) <= kLampHalf && std::abs(t * d.y()) <= kLampHalf;
+      scene.depth.at<float>(v, u) = lamp ? static_cast<float>(t) : 4.f;
+      scene.linear.at<cv::Vec3f>(v, u) = cv::Vec3f::all(lamp ? kLampRadiance : kRoomRadiance);
+    }
+  }
+  return scene;
+}
+
+// The sheet spans exactly the occlusion edges: per pair of neighbours (row, column, both
+// diagonals; columns wrap) whose depths differ by more than the ratio, `perEdge` lights on the
+// segment between their points, in the darker colour. A map point beside the lamp, which sees
+// behind its edge, shows some of them.
+TEST(NearFieldLight, OcclusionSheetSpansTheEdgesInTheDarkerColour) {
+  const LampScene scene = lampScene(32);
+  const int h = scene.depth.rows, w = scene.depth.cols;
+  CloudOptions sheet;
+  sheet.sheetLightsPerEdge = 3;
+  int edges = 0;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const float d = scene.depth.at<float>(v, u);
+      const auto edge = [&](int vv, int uu) {
+        if (vv >= h) return 0;
+        const float e = scene.depth.at<float>(vv, (uu + w) % w);
+        return (std::max(d, e) > sheet.sheetDepthRatio * std::min(d, e)) ? 1 : 0;
+      };
+      edges += edge(v, u + 1) + edge(v + 1, u) + edge(v + 1, u + 1) + edge(v + 1, u - 1);
+    }
+  }
+  ASSERT_GT(edges, 8);
+  const NearFieldLight plain(scene.linear, scene.depth);
+  const NearFieldLight sheeted(scene.linear, scene.depth, sheet);
+  EXPECT_EQ(plain.sheetLightCount(), 0u);
+  EXPECT_EQ(sheeted.sheetLightCount(), static_cast<size_t>(3 * edges));
+  EXPECT_EQ(sheeted.lightCount(), plain.lightCount() + sheeted.sheetLightCount());
+  for (size_t i = plain.lightCount(); i < sheeted.lightCount(); ++i) {
+    EXPECT_EQ(sheeted.lightColor(i), Eigen::Vector3f::Constant(kRoomRadiance));
+    const float r = sheeted.lightPosition(i).norm();
+    EXPECT_GT(r, kLampZ);
+    EXPECT_LT(r, 4.f);
+  }
+  const cv::Mat shown =
+      sheeted.nearestLightIndex(Eigen::Vector3d(0.9, 0.0, 0.2), cv::Size(128, 64));
+  int sheetTexels = 0;
+  for (int t = 0; t < shown.rows * shown.cols; ++t) {
+    sheetTexels += shown.ptr<int32_t>()[t] >= static_cast<int32_t>(plain.lightCount());
+  }
+  EXPECT_GT(sheetTexels, 10) << "the sheet does not close the gap behind the lamp's edge";
+}
+
+TEST(NearFieldLight, OcclusionSheetNeedsAnEdgeAndSaneOptions) {
+  const auto capture = sphereRoom(32, 3.0);
+  CloudOptions sheet;
+  sheet.sheetLightsPerEdge = 4;
+  EXPECT_EQ(NearFieldLight(capture.linear, capture.depth, sheet).sheetLightCount(), 0u)
+      << "a room of one depth has no occlusion edge";
+  CloudOptions bad = sheet;
+  bad.sheetLightsPerEdge = -1;
+  EXPECT_THROW(NearFieldLight(capture.linear, capture.depth, bad), Error);
+  bad = sheet;
+  bad.sheetDepthRatio = 1.f;
+  EXPECT_THROW(NearFieldLight(capture.linear, capture.depth, bad), Error);
+}
+
 }  // namespace
 }  // namespace rig::envlight

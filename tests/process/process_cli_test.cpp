@@ -174,6 +174,36 @@ TEST_F(ProcessCli, GlossCorrectionIsOnByDefaultAndOffLeavesNoTrace) {
   EXPECT_FALSE(fs::exists(root_ / "gloss_bad"));
 }
 
+// The shading's occlusion sheet is off by default and recorded; --occlusion-sheet N closes the
+// depth's occlusion edges of the light with N lights each (counted in the manifest), which
+// changes the initial shading; a count out of range is refused in one line.
+TEST_F(ProcessCli, OcclusionSheetIsOffByDefaultRecordedAndChangesTheShading) {
+  std::map<int, cv::Mat> shading;
+  for (const int lights : {0, 4}) {
+    SCOPED_TRACE(lights);
+    const fs::path out = root_ / ("sheet_" + std::to_string(lights));
+    const std::string flags = lights == 0 ? "" : " --occlusion-sheet " + std::to_string(lights);
+    const auto run = runRig("process " + pairArgs() + flags + " --quiet --out " + out.string());
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(out / "manifest.json"));
+    EXPECT_EQ(manifest["parameters"]["shading"]["occlusion_sheet_lights"].get<int>(), lights);
+    const int sheetLights = manifest["quality"]["shading_sheet_lights"].get<int>();
+    if (lights == 0) {
+      EXPECT_EQ(sheetLights, 0);
+    } else {
+      EXPECT_GT(sheetLights, 0) << "the room's furniture has occlusion edges";
+    }
+    shading[lights] = rig::readExr((out / "shading_initial.exr").string());
+  }
+  cv::Mat difference;
+  cv::absdiff(shading[0], shading[4], difference);
+  EXPECT_GT(cv::mean(difference)[0], 1e-4) << "the sheet did not reach the shading";
+  const auto bad = runRig("process " + pairArgs() + " --occlusion-sheet 17 --quiet --out " +
+                          (root_ / "sheet_bad").string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(bad, 2, "--occlusion-sheet"));
+  EXPECT_FALSE(fs::exists(root_ / "sheet_bad"));
+}
+
 // With the net run reduced (here 128 rows of a 256-row room), the image's detail goes back into
 // its enlarged reflectance by default (--net-detail 1): manifest.json records it, and the coarse
 // reflectance has more fine structure than the plain enlargement (--net-detail 0).

@@ -105,6 +105,7 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   EXPECT_EQ(defaults["refine"]["unexplained_on"], "floors");
   EXPECT_EQ(defaults["gloss_correction"], true);
   EXPECT_EQ(defaults["gloss_correction_mode"], "auto");
+  EXPECT_EQ(defaults["shading"]["occlusion_sheet_lights"], 0);
   options.depth.matcher = depth::Matcher::Sgbm;
   options.mapHeight = 128;
   options.manhattanNormals = false;
@@ -117,6 +118,7 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   options.unexplainedWhere = ProcessOptions::UnexplainedWhere::Everywhere;
   options.floorReflection.strength = 0.5f;
   options.floorReflectionForNet = false;
+  options.shading.occlusionSheetLights = 6;
   const nlohmann::json changed = processParameters(options, 512, false);
   EXPECT_EQ(changed["matcher"], "sgbm");
   EXPECT_EQ(changed["gloss_correction"], false) << "auto is off on sgbm's depth";
@@ -124,6 +126,7 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   EXPECT_EQ(processParameters(options, 512, true)["gloss_correction"], true)
       << "a known depth replaces sgbm's";
   EXPECT_EQ(changed["map_height"], 128);
+  EXPECT_EQ(changed["shading"]["occlusion_sheet_lights"], 6);
   EXPECT_EQ(changed["manhattan"], false);
   EXPECT_EQ(changed["coarse"], "blend");
   EXPECT_EQ(changed["net"]["base"], "manhattan-net");

@@ -3,7 +3,7 @@
 //   envlight_quality pick --depth DEPTH.exr [--count N] [--seed S]
 //       prints N points in free space >= 0.5 m from the camera, "x,y,z;x,y,z;..." for
 //       rig synth --probe;
-//   envlight_quality score DIR...
+//   envlight_quality score [--sheet N] [--sheet-ratio R] DIR...
 //       for every probe of every rig synth folder, PSNR (DESIGN.md metric) of the naive map (the
 //       top image itself, as a single distant environment), of ours and of ours with splats, as
 //       a Markdown table, then the means.
@@ -51,7 +51,7 @@ int pick(const std::string& depthPath, int count, unsigned seed) {
   return points.size() == static_cast<size_t>(count) ? 0 : 1;
 }
 
-int score(const std::vector<std::string>& dirs) {
+int score(const std::vector<std::string>& dirs, const rig::envlight::CloudOptions& cloud) {
   std::printf("| scene | point (m) | dist (m) | naive PSNR | ours PSNR | ours+splat PSNR |\n");
   std::printf("|---|---|---|---|---|---|\n");
   double sumNaive = 0, sumOurs = 0, sumSplat = 0;
@@ -62,7 +62,7 @@ int score(const std::vector<std::string>& dirs) {
     const nlohmann::json scene = nlohmann::json::parse(file);
     const cv::Mat top = rig::readExr(dir + "/top.exr");
     const cv::Mat depth = rig::readExr(dir + "/depth.exr");
-    const rig::envlight::NearFieldLight light(top, depth);
+    const rig::envlight::NearFieldLight light(top, depth, cloud);
     for (const auto& probe : scene.at("probes")) {
       const cv::Mat truth = rig::readExr(dir + "/" + probe.at("file").get<std::string>());
       const Eigen::Vector3d at(probe.at("position")[0], probe.at("position")[1],
@@ -107,10 +107,17 @@ int main(int argc, char** argv) {
       return pick(args[2], count, seed);
     }
     if (args.size() >= 2 && args[0] == "score") {
-      return score(std::vector<std::string>(args.begin() + 1, args.end()));
+      rig::envlight::CloudOptions cloud;
+      size_t first = 1;
+      while (first + 1 < args.size() && args[first].rfind("--sheet", 0) == 0) {
+        if (args[first] == "--sheet") cloud.sheetLightsPerEdge = std::stoi(args[first + 1]);
+        if (args[first] == "--sheet-ratio") cloud.sheetDepthRatio = std::stof(args[first + 1]);
+        first += 2;
+      }
+      return score(std::vector<std::string>(args.begin() + first, args.end()), cloud);
     }
     std::cerr << "usage: envlight_quality pick --depth DEPTH.exr [--count N] [--seed S]\n"
-                 "       envlight_quality score SYNTH_DIR...\n";
+                 "       envlight_quality score [--sheet N] [--sheet-ratio R] SYNTH_DIR...\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "envlight_quality: " << e.what() << "\n";

@@ -118,6 +118,10 @@ int runProcess(int argc, char** argv) {
       .value("floor-reflection-margin", "PX",
              "the floor reflection's fit skips pixels this close to the floor's edge (at 512 rows)",
              shortNumber(rig::process::ProcessOptions().floorReflection.edgeMarginPixels))
+      .value("occlusion-sheet", "N",
+             "the shading's light closes the depth's occlusion edges with N lights per edge, "
+             "coloured as the background (0 = off: what lies behind an edge shows through)",
+             std::to_string(rig::process::ProcessOptions().shading.occlusionSheetLights))
       .value("depth", "EXR", "known depth (e.g. ground truth) instead of stereo, for experiments")
       .value("normals", "EXR|PNG",
              "known normals (EXR xyz or the lrg360 PNG code) instead of estimated, for experiments")
@@ -249,6 +253,9 @@ int runProcess(int argc, char** argv) {
   if (!(floorMargin >= 0.0 && floorMargin <= 64.0))
     throw rig::cli::UsageError("--floor-reflection-margin must be 0..64 pixels");
   settings.floorReflection.edgeMarginPixels = static_cast<float>(floorMargin);
+  const long sheet = options.integer("occlusion-sheet");
+  if (sheet < 0 || sheet > 16) throw rig::cli::UsageError("--occlusion-sheet must be 0..16");
+  settings.shading.occlusionSheetLights = static_cast<int>(sheet);
   settings.netHeight = static_cast<int>(options.integer("net-height"));
   if (settings.netHeight < 0 || settings.netHeight > 8192) {
     throw rig::cli::UsageError("--net-height must be 0..8192");

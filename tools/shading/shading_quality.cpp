@@ -1,7 +1,7 @@
 // Measures the fast shading map against brute force and against rig synth's ground truth.
 //
 //   shading_quality [--normals gt|depth] [--samples N] [--exact-height H] [--spacing S]
-//                   [--map-height M] [--light-height L] DIR...
+//                   [--map-height M] [--light-height L] [--sheet N] [--sheet-ratio R] DIR...
 //
 // For each rig synth folder (top.exr, depth.exr, normal.exr, shading.exr, reflectance.exr) it
 // prints one Markdown row: time of the fast map, its relative L1 error against the exact sum
@@ -55,6 +55,11 @@ Args parse(int argc, char** argv) {
       args.options.lightHeight = std::stoi(next());
     else if (a == "--projection-height")
       args.options.projectionHeight = std::stoi(next());
+    else if (a == "--sheet")
+      args.options.occlusionSheetLights = std::stoi(next());
+    else if (a == "--sheet-ratio")
+      args.options.occlusionSheetRatio = std::stof(next());
+
     else if (a == "--threads")
       args.options.threads = std::stoi(next());
     else
@@ -99,7 +104,11 @@ int main(int argc, char** argv) try {
 
     // Brute force at random scored pixels.
     const int exactHeight = args.exactHeight > 0 ? args.exactHeight : depth.rows;
-    const rig::envlight::NearFieldLight light(top, depth);
+    // The brute force sees the same model: the full cloud, with the same occlusion sheet.
+    rig::envlight::CloudOptions cloud;
+    cloud.sheetLightsPerEdge = args.options.occlusionSheetLights;
+    cloud.sheetDepthRatio = args.options.occlusionSheetRatio;
+    const rig::envlight::NearFieldLight light(top, depth, cloud);
     const cv::Mat points = rig::pointMapFromDepth(depth);
     std::mt19937 random(12345);
     double errFast = 0, errExactGt = 0, sumExact = 0, sumGtSampled = 0;
