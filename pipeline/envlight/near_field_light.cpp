@@ -10,6 +10,7 @@
 #include <string>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/short_number.h"
 #include "pipeline/envlight/fast_angles.h"
 #include "pipeline/envlight/nearest_fill.h"
 
@@ -20,6 +21,25 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Lights closer than this to the map point have no usable direction.
 constexpr float kMinLightDistanceSq = 1e-12f;
+
+// At most this many lights per edge: with all four neighbours of every pixel an edge, the light
+// index (32 bits, kNoTexel reserved, signed in nearestLightIndex) stays far from overflowing.
+constexpr int kMaxSheetLightsPerEdge = 16;
+
+void requireCloudOptions(const CloudOptions& cloud) {
+  if (cloud.sheetLightsPerEdge < 0 || cloud.sheetLightsPerEdge > kMaxSheetLightsPerEdge) {
+    throw Error("occlusion sheet: " + std::to_string(cloud.sheetLightsPerEdge) +
+                " lights per edge, expected 0.." + std::to_string(kMaxSheetLightsPerEdge));
+  }
+  if (!(cloud.sheetDepthRatio > 1.f) || !std::isfinite(cloud.sheetDepthRatio)) {
+    throw Error("occlusion sheet: depth ratio " + shortNumber(cloud.sheetDepthRatio) +
+                " is not a finite number above 1");
+  }
+  if (!(cloud.sheetMaxRayAngleDegrees > 0.f && cloud.sheetMaxRayAngleDegrees <= 90.f)) {
+    throw Error("occlusion sheet: angle to the ray " + shortNumber(cloud.sheetMaxRayAngleDegrees) +
+                " is not in (0, 90] degrees");
+  }
+}
 
 std::string formatPoint(const Eigen::Vector3d& p) {
   char text[96];
@@ -110,10 +130,7 @@ NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth,
                                const CloudOptions& cloud)
     : capture_(Equirect::of(depth)) {
   requireLightInputs(linearRgb, depth);
-  if (cloud.sheetLightsPerEdge < 0 || !(cloud.sheetDepthRatio > 1.f) ||
-      !std::isfinite(cloud.sheetDepthRatio)) {
-    throw Error("occlusion sheet: lights per edge must be >= 0 and the depth ratio above 1");
-  }
+  requireCloudOptions(cloud);
   depth_ = depth.clone();
   const int w = depth.cols;
   const int h = depth.rows;
@@ -173,9 +190,13 @@ void NearFieldLight::addOcclusionSheet(const CloudOptions& cloud) {
   const std::vector<uint32_t> lightAt = captureLightOfPixel();
   const float ratio = cloud.sheetDepthRatio;
   const int perEdge = cloud.sheetLightsPerEdge;
+  const float minCos = static_cast<float>(std::cos(cloud.sheetMaxRayAngleDegrees * kPi / 180.0));
   const auto join = [&](uint32_t a, uint32_t b, float depthA, float depthB) {
     if (a == kNoTexel || b == kNoTexel) return;
     if (depthA <= ratio * depthB && depthB <= ratio * depthA) return;
+    const Eigen::Vector3f pa(x_[a], y_[a], z_[a]), pb(x_[b], y_[b], z_[b]);
+    const Eigen::Vector3f step = pb - pa;
+    if (std::abs(step.dot(pa)) < minCos * step.norm() * pa.norm()) return;
     cv::Vec3f colour;
     for (int c = 0; c < 3; ++c) colour[c] = std::min(colors_[a][c], colors_[b][c]);
     for (int k = 1; k <= perEdge; ++k) {
@@ -188,7 +209,8 @@ void NearFieldLight::addOcclusionSheet(const CloudOptions& cloud) {
       extentH_.push_back(0.f);
     }
   };
-  // Right, down, down-right and down-left neighbours; columns wrap at the seam.
+  // Right, down, down-right and down-left: each neighbour pair (diagonals included) is visited
+  // once; columns wrap at the seam, whose two sides are neighbours on the sphere.
   for (int v = 0; v < h; ++v) {
     const float* d = depth_.ptr<float>(v);
     const float* below = v + 1 < h ? depth_.ptr<float>(v + 1) : nullptr;
@@ -350,7 +372,7 @@ const std::vector<uint64_t>& NearFieldLight::shownLights(const Eigen::Vector3d& 
       const float horizontal = landHorizontal[k] > 1e-6f ? landHorizontal[k] : 1e-6f;
       footColumns[k] = extentH[k] * inverseColumnAngle / horizontal;
     }
-    for (size_t k = 0; k < n; ++k) {
+    for (size_t k = 0; k < n && start + k < captureLights_; ++k) {
       if (landDistanceSq[k] != inf) {
         splats.push_back({static_cast<uint32_t>(start + k), landColumn[k], landRow[k],
                           landDistanceSq[k], footRows[k], footColumns[k]});

@@ -24,19 +24,24 @@ struct MapOptions {
 
 // How the capture's pixels become lights.
 struct CloudOptions {
-  // Extra lights spanning each occlusion edge of the capture: between neighbouring pixels
-  // (along rows, columns and both diagonals) whose depths differ by more than
-  // `sheetDepthRatio`, `sheetLightsPerEdge` lights evenly spaced on the segment joining them,
-  // each channel the darker of the two pixels'. A map point off the camera centre sees behind
+  // Extra lights spanning each depth step of the capture: between neighbouring pixels (along
+  // rows, columns and both diagonals) whose depths differ by more than `sheetDepthRatio`,
+  // `sheetLightsPerEdge` (at most 16) lights evenly spaced on the segment joining them, each
+  // channel the darker of the two pixels'. A map point off the camera centre sees behind
   // foreground edges, where the capture has no light; without the sheet the nearest fill
   // spreads into that gap whatever lands next to it, and farther light shows through it. The
-  // darker colour was measured best of darker, farther and a capped farther against rendered
-  // shading: the farther side's colour makes a window or lamp behind an edge into a wall of
-  // light (pipeline/shading/README.md, "Occlusion sheet"). Seen from the camera centre a sheet
-  // light can cover the farther pixel of its edge, so maps there no longer repeat the capture
-  // exactly. 0 = no sheet.
+  // ratio test alone also fires on surfaces seen at a grazing angle (a floor near the horizon
+  // steps by more than 5 % per row of a 64-row cloud); there the sheet lights lie on the surface
+  // and fill its sparse sampling in the darker colour. `sheetMaxRayAngleDegrees` < 90 keeps
+  // only the steps whose segment runs within that angle of the camera ray (true occlusions).
+  // The darker colour was measured best of darker, farther and a capped farther against
+  // rendered shading: the farther side's colour makes a window or lamp behind an edge into a
+  // wall of light (pipeline/shading/README.md, "Occlusion sheet"). Seen from the camera centre
+  // a sheet light can cover the farther pixel of its edge, so maps there no longer repeat the
+  // capture exactly. 0 = no sheet.
   int sheetLightsPerEdge = 0;
   float sheetDepthRatio = 1.05f;
+  float sheetMaxRayAngleDegrees = 90.f;
 };
 
 // Built once per capture and reused for many maps: the point cloud is kept as flat arrays in
@@ -54,7 +59,9 @@ class NearFieldLight {
   void requireProbePoint(const Eigen::Vector3d& at, double minDistanceFromCamera) const;
 
   // The illumination map (linear RGB, CV_32FC3, `size` must be W = 2H) at `at`. Checks `at` with
-  // requireProbePoint(at, 0): the camera centre itself is allowed and reproduces the capture.
+  // requireProbePoint(at, 0): the camera centre itself is allowed and reproduces the capture
+  // (without an occlusion sheet). The check reads the capture's depth only, so a point just
+  // behind a sheet light is still free space.
   // Every texel is filled; no NaN or inf is ever produced.
   cv::Mat illuminationMap(const Eigen::Vector3d& at, cv::Size size,
                           const MapOptions& options = {}) const;
@@ -88,7 +95,7 @@ class NearFieldLight {
   // surface (else kNoTexel): the splat footprint follows the surface's foreshortening.
   void linkSurfaceNeighbours();
   // Appends CloudOptions' occlusion sheet (after linkSurfaceNeighbours: sheet lights never
-  // splat, they have no surface neighbours and no extent).
+  // splat, they have no surface neighbours and are left out of the splat pass).
   void addOcclusionSheet(const CloudOptions& cloud);
   // Per capture pixel (row-major), the index of its light, or kNoTexel where it has no depth.
   std::vector<uint32_t> captureLightOfPixel() const;

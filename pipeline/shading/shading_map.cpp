@@ -148,6 +148,7 @@ cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
   envlight::CloudOptions cloud;
   cloud.sheetLightsPerEdge = options.occlusionSheetLights;
   cloud.sheetDepthRatio = options.occlusionSheetRatio;
+  cloud.sheetMaxRayAngleDegrees = options.occlusionSheetAngle;
   const envlight::NearFieldLight light =
       blockAveragedLight(linearRgb, depth, options.lightHeight, cloud);
   const cv::Mat points = pointMapFromDepth(depth);

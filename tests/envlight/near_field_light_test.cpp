@@ -215,60 +215,84 @@ TEST(NearFieldLight, RejectsBadInputs) {
   }
 }
 
-// A bright lamp (a square 1.2 m ahead) in front of a dim room (a sphere of 4 m).
-constexpr float kLampZ = 1.2f, kLampHalf = 0.25f, kLampRadiance = 10.f, kRoomRadiance = 0.2f;
-struct LampScene {
+// Two panels in front of a room (a sphere of 4 m): a bright lamp 1.2 m ahead and a dark
+// wardrobe 1.5 m behind, across the seam. Their colours and the room's differ per channel, so
+// "the darker of the two, per channel" is neither side's colour.
+constexpr float kPanelHalf = 0.25f, kRoomRadius = 4.f;
+const cv::Vec3f kLampColour(0.1f, 5.f, 0.3f), kWardrobeColour(0.05f, 0.02f, 3.f),
+    kRoomColour(2.f, 0.2f, 1.f);
+struct PanelScene {
   cv::Mat linear, depth;
 };
-LampScene lampScene(int height) {
+// Depth along direction d to a square panel at z = planeZ (0 when missed).
+double panelHit(const Eigen::Vector3d& d, double planeZ) {
+  const double t = d.z() * planeZ > 1e-9 ? planeZ / d.z() : 0.0;
+  return t > 0 && std::abs(t * d.x()) <= kPanelHalf && std::abs(t * d.y()) <= kPanelHalf ? t : 0.0;
+}
+PanelScene panelScene(int height) {
   const Equirect grid(2 * height, height);
-  LampScene scene{cv::Mat(height, 2 * height, CV_32FC3), cv::Mat(height, 2 * height, CV_32F)};
+  PanelScene scene{cv::Mat(height, 2 * height, CV_32FC3), cv::Mat(height, 2 * height, CV_32F)};
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < 2 * height; ++u) {
       const Eigen::Vector3d d = grid.direction(u, v);
-      const double t = d.z() > 1e-9 ? kLampZ / d.z() : 0.0;
-      const bool lamp =
-          t > 0 && std::abs(t * d.x()) <= kLampHalf && std::abs(t * d.y()) <= kLampHalf;
-      scene.depth.at<float>(v, u) = lamp ? static_cast<float>(t) : 4.f;
-      scene.linear.at<cv::Vec3f>(v, u) = cv::Vec3f::all(lamp ? kLampRadiance : kRoomRadiance);
+      const double lamp = panelHit(d, 1.2), wardrobe = panelHit(d, -1.5);
+      const double depth = lamp > 0 ? lamp : (wardrobe > 0 ? wardrobe : kRoomRadius);
+      scene.depth.at<float>(v, u) = static_cast<float>(depth);
+      scene.linear.at<cv::Vec3f>(v, u) =
+          lamp > 0 ? kLampColour : (wardrobe > 0 ? kWardrobeColour : kRoomColour);
     }
   }
   return scene;
 }
-
-// The sheet spans exactly the occlusion edges: per pair of neighbours (row, column, both
-// diagonals; columns wrap) whose depths differ by more than the ratio, `perEdge` lights on the
-// segment between their points, in the darker colour. A map point beside the lamp, which sees
-// behind its edge, shows some of them.
-TEST(NearFieldLight, OcclusionSheetSpansTheEdgesInTheDarkerColour) {
-  const LampScene scene = lampScene(32);
-  const int h = scene.depth.rows, w = scene.depth.cols;
-  CloudOptions sheet;
-  sheet.sheetLightsPerEdge = 3;
-  int edges = 0;
+// Neighbour pairs (row, column, both diagonals; columns wrap) whose depths differ by more than
+// `ratio`.
+int depthSteps(const cv::Mat& depth, float ratio) {
+  const int h = depth.rows, w = depth.cols;
+  int steps = 0;
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
-      const float d = scene.depth.at<float>(v, u);
-      const auto edge = [&](int vv, int uu) {
-        if (vv >= h) return 0;
-        const float e = scene.depth.at<float>(vv, (uu + w) % w);
-        return (std::max(d, e) > sheet.sheetDepthRatio * std::min(d, e)) ? 1 : 0;
-      };
-      edges += edge(v, u + 1) + edge(v + 1, u) + edge(v + 1, u + 1) + edge(v + 1, u - 1);
+      const float d = depth.at<float>(v, u);
+      for (auto [dv, du] : {std::pair{0, 1}, {1, 0}, {1, 1}, {1, -1}}) {
+        if (v + dv >= h) continue;
+        const float e = depth.at<float>(v + dv, (u + du + w) % w);
+        steps += std::max(d, e) > ratio * std::min(d, e);
+      }
     }
   }
-  ASSERT_GT(edges, 8);
+  return steps;
+}
+
+// The sheet spans exactly the depth steps: per step `perEdge` lights on the segment between the
+// two points, each channel the darker of the two. A map point beside the lamp, which sees
+// behind its edge, shows some of them.
+TEST(NearFieldLight, OcclusionSheetSpansTheStepsInTheDarkerColour) {
+  const PanelScene scene = panelScene(32);
+  CloudOptions sheet;
+  sheet.sheetLightsPerEdge = 3;
+  const int steps = depthSteps(scene.depth, sheet.sheetDepthRatio);
+  ASSERT_GT(steps, 16);
   const NearFieldLight plain(scene.linear, scene.depth);
   const NearFieldLight sheeted(scene.linear, scene.depth, sheet);
   EXPECT_EQ(plain.sheetLightCount(), 0u);
-  EXPECT_EQ(sheeted.sheetLightCount(), static_cast<size_t>(3 * edges));
-  EXPECT_EQ(sheeted.lightCount(), plain.lightCount() + sheeted.sheetLightCount());
+  EXPECT_EQ(plain.lightCount(), static_cast<size_t>(scene.depth.total()));
+  EXPECT_EQ(sheeted.lightCount(), scene.depth.total() + 3u * steps);
+  int lampSide = 0, wardrobeSide = 0;
   for (size_t i = plain.lightCount(); i < sheeted.lightCount(); ++i) {
-    EXPECT_EQ(sheeted.lightColor(i), Eigen::Vector3f::Constant(kRoomRadiance));
-    const float r = sheeted.lightPosition(i).norm();
-    EXPECT_GT(r, kLampZ);
-    EXPECT_LT(r, 4.f);
+    const Eigen::Vector3f colour = sheeted.lightColor(i);
+    const Eigen::Vector3f position = sheeted.lightPosition(i);
+    if (position.z() > 0) {
+      ++lampSide;
+      EXPECT_EQ(colour, Eigen::Vector3f(0.1f, 0.2f, 0.3f));
+      EXPECT_GT(position.norm(), 1.2f);
+    } else {
+      ++wardrobeSide;
+      EXPECT_EQ(colour, Eigen::Vector3f(0.05f, 0.02f, 1.f));
+      EXPECT_GT(position.norm(), 1.5f);
+    }
+    EXPECT_LT(position.norm(), kRoomRadius);
   }
+  EXPECT_GT(lampSide, 0);
+  EXPECT_GT(wardrobeSide, 0) << "the wardrobe across the seam has no sheet";
   const cv::Mat shown =
       sheeted.nearestLightIndex(Eigen::Vector3d(0.9, 0.0, 0.2), cv::Size(128, 64));
   int sheetTexels = 0;
@@ -278,17 +302,49 @@ TEST(NearFieldLight, OcclusionSheetSpansTheEdgesInTheDarkerColour) {
   EXPECT_GT(sheetTexels, 10) << "the sheet does not close the gap behind the lamp's edge";
 }
 
+// A floor seen at a grazing angle steps in depth by more than the ratio from row to row; the
+// angle limit keeps only steps along the camera ray, which a room without occluders lacks.
+TEST(NearFieldLight, OcclusionSheetAngleLimitSkipsSlantedSurfaces) {
+  const int h = 32, w = 64;
+  const Equirect grid(w, h);
+  cv::Mat linear(h, w, CV_32FC3, cv::Scalar::all(0.5)), depth(h, w, CV_32F);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const Eigen::Vector3d d = grid.direction(u, v);
+      // A flat floor 1.5 m below and a flat ceiling 1.2 m above, met by a round wall 5 m away:
+      // seen from the camera they are at least 14 degrees off its rays.
+      double t = 5.0;
+      if (d.y() > 1e-6) t = std::min(t, 1.5 / d.y());
+      if (d.y() < -1e-6) t = std::min(t, 1.2 / -d.y());
+      depth.at<float>(v, u) = static_cast<float>(t);
+    }
+  }
+  CloudOptions any;
+  any.sheetLightsPerEdge = 2;
+  CloudOptions alongTheRay = any;
+  alongTheRay.sheetMaxRayAngleDegrees = 10.f;
+  EXPECT_GT(NearFieldLight(linear, depth, any).sheetLightCount(), 100u);
+  EXPECT_EQ(NearFieldLight(linear, depth, alongTheRay).sheetLightCount(), 0u);
+}
+
 TEST(NearFieldLight, OcclusionSheetNeedsAnEdgeAndSaneOptions) {
   const auto capture = sphereRoom(32, 3.0);
   CloudOptions sheet;
   sheet.sheetLightsPerEdge = 4;
   EXPECT_EQ(NearFieldLight(capture.linear, capture.depth, sheet).sheetLightCount(), 0u)
       << "a room of one depth has no occlusion edge";
+  for (const int lights : {-1, 17}) {
+    CloudOptions bad = sheet;
+    bad.sheetLightsPerEdge = lights;
+    EXPECT_THROW(NearFieldLight(capture.linear, capture.depth, bad), Error) << lights;
+  }
+  for (const float ratio : {1.f, std::numeric_limits<float>::quiet_NaN()}) {
+    CloudOptions bad = sheet;
+    bad.sheetDepthRatio = ratio;
+    EXPECT_THROW(NearFieldLight(capture.linear, capture.depth, bad), Error) << ratio;
+  }
   CloudOptions bad = sheet;
-  bad.sheetLightsPerEdge = -1;
-  EXPECT_THROW(NearFieldLight(capture.linear, capture.depth, bad), Error);
-  bad = sheet;
-  bad.sheetDepthRatio = 1.f;
+  bad.sheetMaxRayAngleDegrees = 0.f;
   EXPECT_THROW(NearFieldLight(capture.linear, capture.depth, bad), Error);
 }
 

@@ -191,7 +191,7 @@ TEST_F(ProcessCli, OcclusionSheetIsOffByDefaultRecordedAndChangesTheShading) {
     if (lights == 0) {
       EXPECT_EQ(sheetLights, 0);
     } else {
-      EXPECT_GT(sheetLights, 0) << "the room's furniture has occlusion edges";
+      EXPECT_GT(sheetLights, 0) << "the room has depth steps (furniture, grazing floors)";
     }
     shading[lights] = rig::readExr((out / "shading_initial.exr").string());
   }

@@ -106,6 +106,7 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   EXPECT_EQ(defaults["gloss_correction"], true);
   EXPECT_EQ(defaults["gloss_correction_mode"], "auto");
   EXPECT_EQ(defaults["shading"]["occlusion_sheet_lights"], 0);
+  EXPECT_FLOAT_EQ(defaults["shading"]["occlusion_sheet_depth_ratio"].get<float>(), 1.05f);
   options.depth.matcher = depth::Matcher::Sgbm;
   options.mapHeight = 128;
   options.manhattanNormals = false;

@@ -109,11 +109,22 @@ int main(int argc, char** argv) {
     if (args.size() >= 2 && args[0] == "score") {
       rig::envlight::CloudOptions cloud;
       size_t first = 1;
-      while (first + 1 < args.size() && args[first].rfind("--sheet", 0) == 0) {
-        if (args[first] == "--sheet") cloud.sheetLightsPerEdge = std::stoi(args[first + 1]);
-        if (args[first] == "--sheet-ratio") cloud.sheetDepthRatio = std::stof(args[first + 1]);
+      while (first < args.size() && args[first].rfind("--", 0) == 0) {
+        if (first + 1 >= args.size()) throw rig::Error(args[first] + " needs a value");
+        const std::string& value = args[first + 1];
+        size_t used = 0;
+        if (args[first] == "--sheet") {
+          cloud.sheetLightsPerEdge = std::stoi(value, &used);
+        } else if (args[first] == "--sheet-ratio") {
+          cloud.sheetDepthRatio = std::stof(value, &used);
+        } else {
+          throw rig::Error("unknown option " + args[first]);
+        }
+        if (used != value.size())
+          throw rig::Error(args[first] + ": '" + value + "' is not a number");
         first += 2;
       }
+      if (first >= args.size()) throw rig::Error("score needs at least one rig synth folder");
       return score(std::vector<std::string>(args.begin() + first, args.end()), cloud);
     }
     std::cerr << "usage: envlight_quality pick --depth DEPTH.exr [--count N] [--seed S]\n"

@@ -119,8 +119,8 @@ int runProcess(int argc, char** argv) {
              "the floor reflection's fit skips pixels this close to the floor's edge (at 512 rows)",
              shortNumber(rig::process::ProcessOptions().floorReflection.edgeMarginPixels))
       .value("occlusion-sheet", "N",
-             "the shading's light closes the depth's occlusion edges with N lights per edge, "
-             "coloured as the background (0 = off: what lies behind an edge shows through)",
+             "the shading's light closes the depth's steps with N lights per step (0..16), in "
+             "the darker side's colour (0 = off: what lies behind an edge shows through)",
              std::to_string(rig::process::ProcessOptions().shading.occlusionSheetLights))
       .value("depth", "EXR", "known depth (e.g. ground truth) instead of stereo, for experiments")
       .value("normals", "EXR|PNG",

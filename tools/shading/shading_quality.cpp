@@ -57,9 +57,10 @@ Args parse(int argc, char** argv) {
       args.options.projectionHeight = std::stoi(next());
     else if (a == "--sheet")
       args.options.occlusionSheetLights = std::stoi(next());
+    else if (a == "--sheet-angle")
+      args.options.occlusionSheetAngle = std::stof(next());
     else if (a == "--sheet-ratio")
       args.options.occlusionSheetRatio = std::stof(next());
-
     else if (a == "--threads")
       args.options.threads = std::stoi(next());
     else
@@ -108,6 +109,7 @@ int main(int argc, char** argv) try {
     rig::envlight::CloudOptions cloud;
     cloud.sheetLightsPerEdge = args.options.occlusionSheetLights;
     cloud.sheetDepthRatio = args.options.occlusionSheetRatio;
+    cloud.sheetMaxRayAngleDegrees = args.options.occlusionSheetAngle;
     const rig::envlight::NearFieldLight light(top, depth, cloud);
     const cv::Mat points = rig::pointMapFromDepth(depth);
     std::mt19937 random(12345);
