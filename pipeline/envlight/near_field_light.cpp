@@ -41,6 +41,40 @@ void requireCloudOptions(const CloudOptions& cloud) {
   }
 }
 
+enum class Neighbour { Right, Down, DownRight, DownLeft };
+
+// Calls visit(which, a, b, depthA, depthB) once per pair of neighbouring capture pixels that
+// both have a light (a, b: their light indices): each pixel with its right and lower neighbour,
+// with `diagonals` also its two lower diagonal ones, in that order. Columns wrap at the seam,
+// whose two sides are neighbours on the sphere.
+template <class Visit>
+void forEachNeighbourPair(const cv::Mat& depth, const std::vector<uint32_t>& lightAt,
+                          bool diagonals, Visit&& visit) {
+  const int w = depth.cols;
+  const int h = depth.rows;
+  for (int v = 0; v < h; ++v) {
+    const float* d = depth.ptr<float>(v);
+    const float* below = v + 1 < h ? depth.ptr<float>(v + 1) : nullptr;
+    const uint32_t* row = lightAt.data() + static_cast<size_t>(v) * w;
+    const uint32_t* rowBelow = below ? row + w : nullptr;
+    for (int u = 0; u < w; ++u) {
+      const uint32_t a = row[u];
+      if (a == kNoTexel) continue;
+      const auto offer = [&](Neighbour which, uint32_t b, float depthB) {
+        if (b != kNoTexel) visit(which, a, b, d[u], depthB);
+      };
+      const int right = u + 1 < w ? u + 1 : 0;
+      offer(Neighbour::Right, row[right], d[right]);
+      if (!below) continue;
+      offer(Neighbour::Down, rowBelow[u], below[u]);
+      if (!diagonals) continue;
+      const int left = u > 0 ? u - 1 : w - 1;
+      offer(Neighbour::DownRight, rowBelow[right], below[right]);
+      offer(Neighbour::DownLeft, rowBelow[left], below[left]);
+    }
+  }
+}
+
 std::string formatPoint(const Eigen::Vector3d& p) {
   char text[96];
   std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
@@ -166,8 +200,9 @@ NearFieldLight::NearFieldLight(const cv::Mat& linearRgb, const cv::Mat& depth,
   }
   if (x_.empty()) throw Error("depth map: no valid depth (all pixels are 0, NaN or inf)");
   captureLights_ = x_.size();
-  linkSurfaceNeighbours();
-  if (cloud.sheetLightsPerEdge > 0) addOcclusionSheet(cloud);
+  const std::vector<uint32_t> lightAt = captureLightOfPixel();
+  linkSurfaceNeighbours(lightAt);
+  if (cloud.sheetLightsPerEdge > 0) addOcclusionSheet(cloud, lightAt);
 }
 
 std::vector<uint32_t> NearFieldLight::captureLightOfPixel() const {
@@ -184,15 +219,12 @@ std::vector<uint32_t> NearFieldLight::captureLightOfPixel() const {
   return lightAt;
 }
 
-void NearFieldLight::addOcclusionSheet(const CloudOptions& cloud) {
-  const int w = depth_.cols;
-  const int h = depth_.rows;
-  const std::vector<uint32_t> lightAt = captureLightOfPixel();
+void NearFieldLight::addOcclusionSheet(const CloudOptions& cloud,
+                                       const std::vector<uint32_t>& lightAt) {
   const float ratio = cloud.sheetDepthRatio;
   const int perEdge = cloud.sheetLightsPerEdge;
   const float minCos = static_cast<float>(std::cos(cloud.sheetMaxRayAngleDegrees * kPi / 180.0));
-  const auto join = [&](uint32_t a, uint32_t b, float depthA, float depthB) {
-    if (a == kNoTexel || b == kNoTexel) return;
+  const auto addSheet = [&](Neighbour, uint32_t a, uint32_t b, float depthA, float depthB) {
     if (depthA <= ratio * depthB && depthB <= ratio * depthA) return;
     const Eigen::Vector3f pa(x_[a], y_[a], z_[a]), pb(x_[b], y_[b], z_[b]);
     const Eigen::Vector3f step = pb - pa;
@@ -209,56 +241,27 @@ void NearFieldLight::addOcclusionSheet(const CloudOptions& cloud) {
       extentH_.push_back(0.f);
     }
   };
-  // Right, down, down-right and down-left: each neighbour pair (diagonals included) is visited
-  // once; columns wrap at the seam, whose two sides are neighbours on the sphere.
-  for (int v = 0; v < h; ++v) {
-    const float* d = depth_.ptr<float>(v);
-    const float* below = v + 1 < h ? depth_.ptr<float>(v + 1) : nullptr;
-    for (int u = 0; u < w; ++u) {
-      const uint32_t i = lightAt[static_cast<size_t>(v) * w + u];
-      if (i == kNoTexel) continue;
-      const int right = u + 1 < w ? u + 1 : 0;
-      const int left = u > 0 ? u - 1 : w - 1;
-      join(i, lightAt[static_cast<size_t>(v) * w + right], d[u], d[right]);
-      if (!below) continue;
-      const size_t row = static_cast<size_t>(v + 1) * w;
-      join(i, lightAt[row + u], d[u], below[u]);
-      join(i, lightAt[row + right], d[u], below[right]);
-      join(i, lightAt[row + left], d[u], below[left]);
-    }
-  }
+  // Diagonals too: an edge running diagonally through the grid would otherwise leave gaps.
+  forEachNeighbourPair(depth_, lightAt, true, addSheet);
   // Sheet lights are not capture pixels: no surface neighbours, so they never splat.
   rightOf_.resize(x_.size(), kNoTexel);
   downOf_.resize(x_.size(), kNoTexel);
 }
 
-void NearFieldLight::linkSurfaceNeighbours() {
+void NearFieldLight::linkSurfaceNeighbours(const std::vector<uint32_t>& lightAt) {
   // Neighbours whose depths differ by more than this are taken to be on different surfaces
   // (an occlusion edge), so no splat stretches across the gap between them.
   constexpr float kSameSurfaceRatio = 1.1f;
-  const int w = depth_.cols;
-  const int h = depth_.rows;
-  const std::vector<uint32_t> lightAt = captureLightOfPixel();
   rightOf_.assign(x_.size(), kNoTexel);
   downOf_.assign(x_.size(), kNoTexel);
-  const auto sameSurface = [&](float a, float b) {
-    return a <= kSameSurfaceRatio * b && b <= kSameSurfaceRatio * a;
-  };
-  for (int v = 0; v < h; ++v) {
-    const float* d = depth_.ptr<float>(v);
-    const float* below = v + 1 < h ? depth_.ptr<float>(v + 1) : nullptr;
-    for (int u = 0; u < w; ++u) {
-      const uint32_t i = lightAt[static_cast<size_t>(v) * w + u];
-      if (i == kNoTexel) continue;
-      const int r = u + 1 < w ? u + 1 : 0;
-      const uint32_t right = lightAt[static_cast<size_t>(v) * w + r];
-      if (right != kNoTexel && sameSurface(d[u], d[r])) rightOf_[i] = right;
-      if (below) {
-        const uint32_t down = lightAt[static_cast<size_t>(v + 1) * w + u];
-        if (down != kNoTexel && sameSurface(d[u], below[u])) downOf_[i] = down;
-      }
-    }
-  }
+  forEachNeighbourPair(
+      depth_, lightAt, false,
+      [&](Neighbour which, uint32_t a, uint32_t b, float depthA, float depthB) {
+        if (depthA > kSameSurfaceRatio * depthB || depthB > kSameSurfaceRatio * depthA) {
+          return;
+        }
+        (which == Neighbour::Right ? rightOf_ : downOf_)[a] = b;
+      });
 }
 
 void NearFieldLight::requireProbePoint(const Eigen::Vector3d& at,

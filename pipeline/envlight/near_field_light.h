@@ -93,10 +93,10 @@ class NearFieldLight {
 
   // For each light, the light of the capture pixel right of / below it when both lie on one
   // surface (else kNoTexel): the splat footprint follows the surface's foreshortening.
-  void linkSurfaceNeighbours();
+  void linkSurfaceNeighbours(const std::vector<uint32_t>& lightAt);
   // Appends CloudOptions' occlusion sheet (after linkSurfaceNeighbours: sheet lights never
   // splat, they have no surface neighbours and are left out of the splat pass).
-  void addOcclusionSheet(const CloudOptions& cloud);
+  void addOcclusionSheet(const CloudOptions& cloud, const std::vector<uint32_t>& lightAt);
   // Per capture pixel (row-major), the index of its light, or kNoTexel where it has no depth.
   std::vector<uint32_t> captureLightOfPixel() const;
 

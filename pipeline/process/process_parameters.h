@@ -8,6 +8,7 @@
 namespace rig::process {
 
 // {"matcher", "threads", "sphere_radius_m", "map_height", "manhattan", "coarse",
+//  "shading": {"occlusion_sheet_lights", "occlusion_sheet_depth_ratio"},
 //  "net": {"base", "height", "mirror", "detail"}, "floor_reflection": {...},
 //  "gloss_correction" (whether it ran), "gloss_correction_mode" (auto, on or off),
 //  "gloss_weights", "refine": {...}} for a run on an image imageRows high; depthGiven: the run

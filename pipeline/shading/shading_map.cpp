@@ -145,12 +145,8 @@ cv::Mat shadingMap(const cv::Mat& linearRgb, const cv::Mat& depth, const cv::Mat
                    const ShadingOptions& options, ShadingStats* stats) {
   requireInputs(linearRgb, depth, normals);
   requireOptions(options);
-  envlight::CloudOptions cloud;
-  cloud.sheetLightsPerEdge = options.occlusionSheetLights;
-  cloud.sheetDepthRatio = options.occlusionSheetRatio;
-  cloud.sheetMaxRayAngleDegrees = options.occlusionSheetAngle;
   const envlight::NearFieldLight light =
-      blockAveragedLight(linearRgb, depth, options.lightHeight, cloud);
+      blockAveragedLight(linearRgb, depth, options.lightHeight, options.light);
   const cv::Mat points = pointMapFromDepth(depth);
   const int w = depth.cols;
   const int h = depth.rows;

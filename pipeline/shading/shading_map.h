@@ -30,16 +30,13 @@ struct ShadingOptions {
   // the CPU of spacing / 4 on the lrg360 scenes, at -0.2 to +0.9 points of error at the fallback
   // pixels, pipeline/shading/README.md).
   int fallbackCell = 0;
-  // The probes' light closes the capture's depth steps (occlusion edges, and surfaces seen at a
-  // grazing angle) with this many lights per step (envlight::CloudOptions), in the darker
-  // side's colour; 0 = off. Off by default: 4 brings the
-  // shading nearer rig synth's ground truth (fast vs GT 0.226 -> 0.163 relative L1 on seeds 1-6
-  // and big1), but end to end the refined reflectance it was meant for moved by only 0.997 on 35
-  // held-out rooms, short of the 0.995 its rule asked, at twice the stage's time (README.md,
-  // "Occlusion sheet").
-  int occlusionSheetLights = 0;
-  float occlusionSheetRatio = 1.05f;
-  float occlusionSheetAngle = 90.f;  // CloudOptions::sheetMaxRayAngleDegrees
+  // How the probes' light is built from the block-averaged capture: its occlusion sheet closes
+  // the depth steps (occlusion edges, and surfaces seen at a grazing angle) in the darker side's
+  // colour. Off by default (sheetLightsPerEdge 0): 4 brings the shading nearer rig synth's
+  // ground truth (fast vs GT 0.226 -> 0.163 relative L1 on seeds 1-6 and big1), but end to end
+  // the refined reflectance it was meant for moved by only 0.997 on 35 held-out rooms, short of
+  // the 0.995 its rule asked, at twice the stage's time (README.md, "Occlusion sheet").
+  envlight::CloudOptions light;
   int threads = 2;
 };
 

@@ -119,7 +119,7 @@ TEST(ProcessParameters, RecordWhatTheRunUsed) {
   options.unexplainedWhere = ProcessOptions::UnexplainedWhere::Everywhere;
   options.floorReflection.strength = 0.5f;
   options.floorReflectionForNet = false;
-  options.shading.occlusionSheetLights = 6;
+  options.shading.light.sheetLightsPerEdge = 6;
   const nlohmann::json changed = processParameters(options, 512, false);
   EXPECT_EQ(changed["matcher"], "sgbm");
   EXPECT_EQ(changed["gloss_correction"], false) << "auto is off on sgbm's depth";

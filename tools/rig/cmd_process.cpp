@@ -121,7 +121,7 @@ int runProcess(int argc, char** argv) {
       .value("occlusion-sheet", "N",
              "the shading's light closes the depth's steps with N lights per step (0..16), in "
              "the darker side's colour (0 = off: what lies behind an edge shows through)",
-             std::to_string(rig::process::ProcessOptions().shading.occlusionSheetLights))
+             std::to_string(rig::process::ProcessOptions().shading.light.sheetLightsPerEdge))
       .value("depth", "EXR", "known depth (e.g. ground truth) instead of stereo, for experiments")
       .value("normals", "EXR|PNG",
              "known normals (EXR xyz or the lrg360 PNG code) instead of estimated, for experiments")
@@ -255,7 +255,7 @@ int runProcess(int argc, char** argv) {
   settings.floorReflection.edgeMarginPixels = static_cast<float>(floorMargin);
   const long sheet = options.integer("occlusion-sheet");
   if (sheet < 0 || sheet > 16) throw rig::cli::UsageError("--occlusion-sheet must be 0..16");
-  settings.shading.occlusionSheetLights = static_cast<int>(sheet);
+  settings.shading.light.sheetLightsPerEdge = static_cast<int>(sheet);
   settings.netHeight = static_cast<int>(options.integer("net-height"));
   if (settings.netHeight < 0 || settings.netHeight > 8192) {
     throw rig::cli::UsageError("--net-height must be 0..8192");

@@ -56,11 +56,11 @@ Args parse(int argc, char** argv) {
     else if (a == "--projection-height")
       args.options.projectionHeight = std::stoi(next());
     else if (a == "--sheet")
-      args.options.occlusionSheetLights = std::stoi(next());
+      args.options.light.sheetLightsPerEdge = std::stoi(next());
     else if (a == "--sheet-angle")
-      args.options.occlusionSheetAngle = std::stof(next());
+      args.options.light.sheetMaxRayAngleDegrees = std::stof(next());
     else if (a == "--sheet-ratio")
-      args.options.occlusionSheetRatio = std::stof(next());
+      args.options.light.sheetDepthRatio = std::stof(next());
     else if (a == "--threads")
       args.options.threads = std::stoi(next());
     else
@@ -106,11 +106,7 @@ int main(int argc, char** argv) try {
     // Brute force at random scored pixels.
     const int exactHeight = args.exactHeight > 0 ? args.exactHeight : depth.rows;
     // The brute force sees the same model: the full cloud, with the same occlusion sheet.
-    rig::envlight::CloudOptions cloud;
-    cloud.sheetLightsPerEdge = args.options.occlusionSheetLights;
-    cloud.sheetDepthRatio = args.options.occlusionSheetRatio;
-    cloud.sheetMaxRayAngleDegrees = args.options.occlusionSheetAngle;
-    const rig::envlight::NearFieldLight light(top, depth, cloud);
+    const rig::envlight::NearFieldLight light(top, depth, args.options.light);
     const cv::Mat points = rig::pointMapFromDepth(depth);
     std::mt19937 random(12345);
     double errFast = 0, errExactGt = 0, sumExact = 0, sumGtSampled = 0;
