@@ -344,6 +344,18 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
                                                              result.gloss.factor, options.threads);
     end("gloss");
   }
+  if (options.planeFlattening) {
+    // Timed on its own, inside the refinement's progress step, like the gloss correction.
+    started = Clock::now();
+    cpuStarted = processCpuSeconds();
+    result.flattening = refine::planeFlattening(result.reflectanceRefined, result.normal,
+                                                result.depth.depth, options.flattening);
+    result.reflectanceRefined =
+        refine::flattenReflectance(result.reflectanceRefined, result.flattening.logField);
+    result.shadingRefined =
+        refine::unflattenShading(result.shadingRefined, result.flattening.logField);
+    end("flatten");
+  }
 
   begin("lighting");
   const int mapHeight = options.mapHeight > 0 ? options.mapHeight : capture.top.rows;

@@ -11,6 +11,7 @@
 #include "pipeline/depth/depth_estimation.h"
 #include "pipeline/normals/manhattan.h"
 #include "pipeline/refine/gloss_correction.h"
+#include "pipeline/refine/plane_flattening.h"
 #include "pipeline/refine/refine.h"
 #include "pipeline/shading/floor_reflection.h"
 #include "pipeline/shading/shading_map.h"
@@ -108,6 +109,11 @@ struct ProcessOptions {
   // disagreement); see glossCorrectionRuns.
   enum class GlossMode { Auto, On, Off };
   GlossMode glossCorrection = GlossMode::Auto;
+  // The slow variation of the refined reflectance on each of the room's planes taken as missed
+  // shading and divided out, after the gloss correction (pipeline/refine/plane_flattening.h;
+  // chosen by a rule fixed beforehand, pipeline/refine/README.md, "Plane flattening").
+  bool planeFlattening = false;
+  refine::PlaneFlatteningOptions flattening;
   // Illumination-map points (top camera frame, metres); empty = chosen automatically in free
   // space around the camera (see automaticProbes()).
   std::vector<Eigen::Vector3d> probes;
@@ -139,10 +145,12 @@ struct ProcessResult {
   cv::Mat normal;                 // CV_32FC3 unit normals (RN-Net, or from depth without a model)
   cv::Mat reflectanceCoarse;      // CV_32FC3 linear [0, 1]
   cv::Mat shadingInitial;         // CV_32FC3 from the near-field light
-  cv::Mat reflectanceRefined;     // CV_32FC3 linear [0, 1], after the gloss correction when on
+  cv::Mat reflectanceRefined;     // CV_32FC3 linear [0, 1], after the gloss correction and the
+                                  // plane flattening when on
   refine::GlossCorrection gloss;  // empty factor when off
+  refine::PlaneFlattening flattening;  // empty field when off
   cv::Mat shadingRefined;  // CV_32FC3, image ~ reflectance * shadingRefined (before the gloss
-                           // correction)
+                           // correction; the plane flattening's field is moved into it)
   std::vector<ProbeResult> probes;
   std::vector<StageTime> times;
   std::vector<double> refineEnergy;

@@ -75,6 +75,11 @@ nlohmann::json qualityIndicators(const ProcessResult& result) {
     q["gloss_darkened_share"] = result.gloss.darkenedShare;
     q["gloss_mean_factor"] = result.gloss.meanFactor;
   }
+  if (!result.flattening.logField.empty()) {
+    q["flattened_planes"] = result.flattening.planes;
+    q["flattened_share"] = result.flattening.planeShare;
+    q["flattening_region_share"] = result.flattening.regionShare;
+  }
   if (!result.refineEnergy.empty()) {
     q["refine_energy_start"] = result.refineEnergy.front();
     q["refine_energy_end"] = result.refineEnergy.back();
@@ -178,6 +183,13 @@ std::vector<Output> outputsOf(const ProcessResult& result, const Previews& previ
   }
   if (!result.gloss.factor.empty()) {
     outputs.push_back({"gloss_factor.exr", exr(result.gloss.factor)});
+  }
+  if (!result.flattening.logField.empty()) {
+    cv::Mat factor;
+    cv::exp(result.flattening.logField, factor);
+    // Made here, so held by value (the other outputs refer to the result's own maps).
+    outputs.push_back(
+        {"plane_flattening.exr", [factor](const std::string& path) { writeExr(path, factor); }});
   }
   outputs.push_back({"depth.exr", exr(result.depth.depth)});
   outputs.push_back({"confidence.exr", exr(result.depth.confidence)});

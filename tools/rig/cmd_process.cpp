@@ -67,6 +67,7 @@ int runProcess(int argc, char** argv) {
       "normal.exr/png, reflectance.exr/png (coarse), reflectance_refined.exr/png, "
       "shading_initial.exr, shading.exr/png (refined), floor_reflection.exr (when taken out), "
       "gloss_factor.exr (when the gloss correction runs: its factor on the refined reflectance), "
+      "plane_flattening.exr (when the plane flattening runs: the factor it divided out), "
       "light_<i>.exr/png, insert_<i>.png, "
       "preview.png (contact sheet of everything) and manifest.json (inputs and checksums, "
       "parameters, software version, seconds per stage, quality indicators).");
@@ -101,6 +102,16 @@ int runProcess(int argc, char** argv) {
              "do (gloss_factor.exr); auto = on, except on the sgbm matcher's depth, where it was "
              "measured to make the reflectance worse",
              rig::process::glossModeName(rig::process::ProcessOptions().glossCorrection))
+      .value("plane-flattening", "on|off",
+             "divide the slow variation of the refined reflectance on each floor, ceiling and "
+             "wall plane out of it as missed shading (plane_flattening.exr); material edges "
+             "and texture stay",
+             rig::process::ProcessOptions().planeFlattening ? "on" : "off")
+      .value("flatten-sigma", "PX", "the plane flattening's blur, pixels at 512 rows",
+             shortNumber(rig::process::ProcessOptions().flattening.sigmaPixels))
+      .value("flatten-edge", "E",
+             "the plane flattening's material edge: a log-reflectance step above E",
+             shortNumber(rig::process::ProcessOptions().flattening.edgeLog))
       .value("net-detail", "A",
              "put the full-size image's detail back into the net's enlarged reflectance, "
              "(image / image at the net's size)^A; 0 = plain enlargement",
@@ -231,6 +242,21 @@ int runProcess(int argc, char** argv) {
   } else {
     throw rig::cli::UsageError("--gloss-correction: '" + gloss + "' is not auto, on or off");
   }
+  const std::string flattening = options.text("plane-flattening");
+  if (flattening != "on" && flattening != "off") {
+    throw rig::cli::UsageError("--plane-flattening: '" + flattening + "' is neither on nor off");
+  }
+  settings.planeFlattening = flattening == "on";
+  const double flattenSigma = options.number("flatten-sigma");
+  if (!(flattenSigma >= 1.0 && flattenSigma <= 200.0)) {
+    throw rig::cli::UsageError("--flatten-sigma must be 1..200 pixels");
+  }
+  settings.flattening.sigmaPixels = flattenSigma;
+  const double flattenEdge = options.number("flatten-edge");
+  if (!(flattenEdge > 0.0 && flattenEdge <= 5.0)) {
+    throw rig::cli::UsageError("--flatten-edge must be above 0 and at most 5");
+  }
+  settings.flattening.edgeLog = flattenEdge;
   const double netDetail = options.number("net-detail");
   if (!(netDetail >= 0.0 && netDetail <= 2.0))
     throw rig::cli::UsageError("--net-detail must be 0..2");

@@ -1,0 +1,275 @@
+// Plane flattening (see plane_flattening.h). Prototyped as /work-side flat2.py in session 27;
+// the steps and constants here are those that were measured (pipeline/refine/README.md).
+#include "pipeline/refine/plane_flattening.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/core/equirect.h"
+#include "pipeline/core/error.h"
+#include "pipeline/normals/manhattan.h"
+
+namespace rig::refine {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr float kLogFloor = 1e-4f;  // reflectance below this is taken as this before the log
+constexpr int kOffsetBins = 200;
+constexpr int kPlanesPerAxis = 4;
+
+void requireMap(const cv::Mat& map, int type, const cv::Size& size, const char* what) {
+  if (map.type() != type || map.size() != size) {
+    throw Error(std::string("plane flattening: ") + what + " is " + std::to_string(map.cols) + "x" +
+                std::to_string(map.rows) + " with " + std::to_string(map.channels()) +
+                " channel(s), expected " + std::to_string(size.width) + "x" +
+                std::to_string(size.height) + (type == CV_32FC3 ? " 3-channel" : " 1-channel") +
+                " float");
+  }
+}
+
+// Union-find over region labels, to join the regions that meet across the seam.
+int findRoot(std::vector<int>& parent, int label) {
+  while (parent[label] != label) {
+    parent[label] = parent[parent[label]];
+    label = parent[label];
+  }
+  return label;
+}
+
+// Gaussian blur that wraps the seam (columns) and reflects at the poles (rows).
+cv::Mat blurWrapped(const cv::Mat& image, double sigma) {
+  const int pad = std::min(image.cols, static_cast<int>(4 * sigma) + 1);  // the kernel's reach
+  cv::Mat padded, blurred;
+  cv::copyMakeBorder(image, padded, 0, 0, pad, pad, cv::BORDER_WRAP);
+  cv::GaussianBlur(padded, blurred, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+  return blurred.colRange(pad, pad + image.cols).clone();
+}
+
+// The median of values (reordered).
+float medianOf(std::vector<float>& values) {
+  const size_t middle = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + middle, values.end());
+  float median = values[middle];
+  if (values.size() % 2 == 0) {
+    median = 0.5f * (median + *std::max_element(values.begin(), values.begin() + middle));
+  }
+  return median;
+}
+
+// Largest per-channel |log R| step from each pixel to its four neighbours (wrapping the seam).
+cv::Mat edgeStrength(const cv::Mat& logReflectance) {
+  const int rows = logReflectance.rows, cols = logReflectance.cols;
+  cv::Mat right(rows, cols, CV_32F, cv::Scalar(0)), down(rows, cols, CV_32F, cv::Scalar(0));
+  auto step = [](const cv::Vec3f& a, const cv::Vec3f& b) {
+    return std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
+  };
+  for (int v = 0; v < rows; ++v) {
+    const auto* row = logReflectance.ptr<cv::Vec3f>(v);
+    const auto* next = v + 1 < rows ? logReflectance.ptr<cv::Vec3f>(v + 1) : nullptr;
+    for (int u = 0; u < cols; ++u) {
+      right.at<float>(v, u) = step(row[u], row[(u + 1) % cols]);
+      if (next) down.at<float>(v, u) = step(row[u], next[u]);
+    }
+  }
+  cv::Mat edge(rows, cols, CV_32F);
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < cols; ++u) {
+      const float up = v > 0 ? down.at<float>(v - 1, u) : 0.f;
+      const float left = right.at<float>(v, (u + cols - 1) % cols);
+      edge.at<float>(v, u) = std::max({right.at<float>(v, u), left, down.at<float>(v, u), up});
+    }
+  }
+  return edge;
+}
+
+struct Planes {
+  std::vector<cv::Mat> masks;  // CV_8U, one per plane
+};
+
+// The planes of one axis: its pixels grouped by offset n.X around the histogram's fullest bins.
+void addPlanesOfAxis(const cv::Vec3f& axis, const cv::Mat& normal, const cv::Mat& points,
+                     const cv::Mat& valid, const PlaneFlatteningOptions& options, cv::Mat& used,
+                     Planes& planes) {
+  const int pixels = normal.rows * normal.cols;
+  cv::Mat onAxis(normal.size(), CV_8U, cv::Scalar(0));
+  cv::Mat offset(normal.size(), CV_32F, cv::Scalar(0));
+  std::vector<float> offsets;
+  for (int v = 0; v < normal.rows; ++v) {
+    for (int u = 0; u < normal.cols; ++u) {
+      if (!valid.at<uchar>(v, u) || normal.at<cv::Vec3f>(v, u).dot(axis) <= options.axisCosine) {
+        continue;
+      }
+      onAxis.at<uchar>(v, u) = 1;
+      offset.at<float>(v, u) = points.at<cv::Vec3f>(v, u).dot(axis);
+      offsets.push_back(offset.at<float>(v, u));
+    }
+  }
+  const double minPixels = options.minPlaneShare * pixels;
+  if (offsets.size() < minPixels) return;
+  const auto [low, high] = std::minmax_element(offsets.begin(), offsets.end());
+  const double binWidth = std::max(1e-6, static_cast<double>(*high - *low) / kOffsetBins);
+  std::vector<int> histogram(kOffsetBins, 0);
+  for (float o : offsets) {
+    histogram[std::min(kOffsetBins - 1, static_cast<int>((o - *low) / binWidth))]++;
+  }
+  std::vector<int> order(kOffsetBins);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return histogram[a] > histogram[b]; });
+  for (int k = 0; k < kPlanesPerAxis; ++k) {
+    const double centre = *low + (order[k] + 0.5) * binWidth;
+    const double tolerance = 0.05 * std::abs(centre) + 0.03;
+    cv::Mat mask(normal.size(), CV_8U, cv::Scalar(0));
+    int count = 0;
+    for (int v = 0; v < normal.rows; ++v) {
+      for (int u = 0; u < normal.cols; ++u) {
+        if (onAxis.at<uchar>(v, u) && !used.at<uchar>(v, u) &&
+            std::abs(offset.at<float>(v, u) - centre) < tolerance) {
+          mask.at<uchar>(v, u) = 1;
+          ++count;
+        }
+      }
+    }
+    if (count < minPixels) continue;
+    used |= mask;
+    planes.masks.push_back(mask);
+  }
+}
+
+}  // namespace
+
+PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat& normal,
+                                const cv::Mat& depth, const PlaneFlatteningOptions& options) {
+  requireEquirect(reflectanceLinear, "plane flattening: reflectance");
+  const cv::Size size = reflectanceLinear.size();
+  requireMap(reflectanceLinear, CV_32FC3, size, "the reflectance");
+  requireMap(normal, CV_32FC3, size, "the normal map");
+  requireMap(depth, CV_32F, size, "the depth map");
+  const int rows = size.height, cols = size.width, pixels = rows * cols;
+
+  cv::Mat logReflectance;
+  cv::max(reflectanceLinear, cv::Scalar::all(kLogFloor), logReflectance);
+  cv::log(logReflectance, logReflectance);
+  cv::Mat logLuminance;
+  cv::transform(logReflectance, logLuminance, cv::Matx13f(1.f / 3, 1.f / 3, 1.f / 3));
+  const cv::Mat edge = edgeStrength(logReflectance);
+
+  const Equirect grid = Equirect::of(depth);
+  cv::Mat points(size, CV_32FC3);
+  cv::Mat valid(size, CV_8U);
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < cols; ++u) {
+      const float d = depth.at<float>(v, u);
+      const bool ok = std::isfinite(d) && d > 0;
+      valid.at<uchar>(v, u) = ok;
+      const Eigen::Vector3d x = grid.direction(u, v) * (ok ? d : 0.0);
+      points.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(x.x()), static_cast<float>(x.y()),
+                                             static_cast<float>(x.z()));
+    }
+  }
+
+  std::vector<cv::Vec3f> axes = {cv::Vec3f(0.f, 1.f, 0.f), cv::Vec3f(0.f, -1.f, 0.f)};
+  try {
+    const double yaw = normals::dominantYawDegrees(normal) * kPi / 180.0;
+    for (int k = 0; k < 4; ++k) {
+      const double a = yaw + k * kPi / 2;
+      axes.emplace_back(static_cast<float>(std::cos(a)), 0.f, static_cast<float>(std::sin(a)));
+    }
+  } catch (const Error&) {
+    // No near-horizontal normal: no walls to flatten.
+  }
+  Planes planes;
+  cv::Mat used(size, CV_8U, cv::Scalar(0));
+  for (const cv::Vec3f& axis : axes)
+    addPlanesOfAxis(axis, normal, points, valid, options, used, planes);
+
+  PlaneFlattening result;
+  result.logField = cv::Mat(size, CV_32F, cv::Scalar(0));
+  const double sigma = options.sigmaPixels * rows / 512.0;
+  const double minRegionPixels = options.minRegionShare * pixels;
+  double regionPixels = 0, planePixels = 0;
+  for (const cv::Mat& plane : planes.masks) {
+    cv::Mat inner = plane & (edge < options.edgeLog);
+    cv::Mat labels;
+    const int count = cv::connectedComponents(inner, labels, 4, CV_32S);
+    std::vector<int> parent(count);
+    std::iota(parent.begin(), parent.end(), 0);
+    for (int v = 0; v < rows; ++v) {
+      const int a = labels.at<int>(v, 0), b = labels.at<int>(v, cols - 1);
+      if (a > 0 && b > 0) parent[findRoot(parent, a)] = findRoot(parent, b);
+    }
+    std::vector<std::vector<float>> values(count);
+    for (int v = 0; v < rows; ++v) {
+      for (int u = 0; u < cols; ++u) {
+        int& label = labels.at<int>(v, u);
+        if (label == 0) continue;
+        label = findRoot(parent, label);
+        values[label].push_back(logLuminance.at<float>(v, u));
+      }
+    }
+    std::vector<float> median(count, 0.f);
+    std::vector<char> setsField(count, 0);
+    for (int label = 1; label < count; ++label) {
+      if (values[label].empty() || values[label].size() < minRegionPixels) continue;
+      median[label] = medianOf(values[label]);
+      setsField[label] = 1;
+    }
+    cv::Mat residual(size, CV_32F, cv::Scalar(0)), weight(size, CV_32F, cv::Scalar(0));
+    for (int v = 0; v < rows; ++v) {
+      for (int u = 0; u < cols; ++u) {
+        const int label = labels.at<int>(v, u);
+        if (label == 0 || !setsField[label]) continue;
+        residual.at<float>(v, u) = logLuminance.at<float>(v, u) - median[label];
+        weight.at<float>(v, u) = 1.f;
+        ++regionPixels;
+      }
+    }
+    if (cv::countNonZero(weight) == 0) continue;
+    const cv::Mat blurredResidual = blurWrapped(residual, sigma);
+    const cv::Mat blurredWeight = blurWrapped(weight, sigma);
+    for (int v = 0; v < rows; ++v) {
+      for (int u = 0; u < cols; ++u) {
+        if (!plane.at<uchar>(v, u)) continue;
+        const float w = blurredWeight.at<float>(v, u);
+        result.logField.at<float>(v, u) = w > 1e-3f ? blurredResidual.at<float>(v, u) / w : 0.f;
+        ++planePixels;
+      }
+    }
+    ++result.planes;
+  }
+  result.planeShare = planePixels / pixels;
+  result.regionShare = regionPixels / pixels;
+  return result;
+}
+
+cv::Mat flattenReflectance(const cv::Mat& reflectanceLinear, const cv::Mat& logField) {
+  if (reflectanceLinear.empty()) return {};
+  requireMap(logField, CV_32F, reflectanceLinear.size(), "the field");
+  cv::Mat factor;
+  cv::exp(-logField, factor);
+  cv::Mat factor3;
+  cv::merge(std::vector<cv::Mat>{factor, factor, factor}, factor3);
+  cv::Mat out = reflectanceLinear.mul(factor3);
+  cv::min(out, cv::Scalar::all(1.0), out);
+  cv::max(out, cv::Scalar::all(0.0), out);
+  return out;
+}
+
+cv::Mat unflattenShading(const cv::Mat& shading, const cv::Mat& logField) {
+  if (shading.empty()) return {};
+  requireMap(logField, CV_32F, shading.size(), "the field");
+  cv::Mat factor;
+  cv::exp(logField, factor);
+  cv::Mat factor3;
+  cv::merge(std::vector<cv::Mat>{factor, factor, factor}, factor3);
+  return shading.mul(factor3);
+}
+
+}  // namespace rig::refine

@@ -1,0 +1,56 @@
+// Plane flattening of the refined reflectance: one room plane, one paint, at low frequencies.
+//
+// The refinement keeps in the reflectance the light our shading does not explain: a sun patch
+// on a wall, the shadow of a window frame, a lamp's glow on the ceiling, a glossy floor's blurred
+// reflections. Those vary slowly across a flat surface; paint changes at sharp edges. So on each
+// large plane of the room (floor, ceiling, walls: pixels whose normal is within ~18 degrees of an
+// axis of the room and whose point lies at that axis's offset), split into material regions at
+// the reflectance's sharp edges, the slow variation of each region's log luminance around its
+// median is taken as missed shading: blurred into one field over the plane and divided out of
+// the reflectance (and multiplied into the shading, so image = reflectance x shading still holds).
+// Texture finer than the blur stays; regions keep their own level. The Retinex assumption, made
+// only where geometry says the surface is one flat plane. Measured in pipeline/refine/README.md
+// ("Plane flattening").
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace rig::refine {
+
+struct PlaneFlatteningOptions {
+  // Gaussian sigma of the field, pixels at 512 rows (scaled with the image height).
+  double sigmaPixels = 15;
+  // A material edge: neighbours whose log reflectance differs by more than this in a channel.
+  double edgeLog = 0.1;
+  // Regions smaller than this share of the image carry no field of their own.
+  double minRegionShare = 0.002;
+  // A pixel belongs to an axis when its normal is within acos(axisCosine) of it.
+  double axisCosine = 0.95;
+  // Planes smaller than this share of the image are left alone.
+  double minPlaneShare = 0.01;
+};
+
+struct PlaneFlattening {
+  cv::Mat logField;        // CV_32F: log of the factor divided out (0 off the planes)
+  int planes = 0;          // planes flattened
+  double planeShare = 0;   // share of pixels on them
+  double regionShare = 0;  // share of pixels in regions that set the field
+};
+
+// The room's axes: vertical (the camera's y, the rig stands upright) and the four horizontal
+// directions of the dominant wall yaw (normals::dominantYawDegrees); a plane is an axis's
+// pixels whose point X = depth x direction has n.X within 5 % + 3 cm of one of the most common
+// offsets (up to four per axis). Regions are 4-connected, joined across the seam; the blur wraps
+// the seam. reflectanceLinear: CV_32FC3 in [0, 1]; normal: CV_32FC3 unit normals facing the
+// camera (zero = unknown); depth: CV_32F radial metres (0 = invalid); all the same size, W = 2H.
+// Throws rig::Error naming what is wrong for other sizes or types. Without any wall normal the
+// horizontal axes are skipped.
+PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat& normal,
+                                const cv::Mat& depth, const PlaneFlatteningOptions& options = {});
+
+// reflectance / exp(logField), clipped to [0, 1], and shading x exp(logField) (either may be
+// empty, then the result is too).
+cv::Mat flattenReflectance(const cv::Mat& reflectanceLinear, const cv::Mat& logField);
+cv::Mat unflattenShading(const cv::Mat& shading, const cv::Mat& logField);
+
+}  // namespace rig::refine

@@ -1,0 +1,268 @@
+// Tests of the plane flattening: slow variation on a plane goes, materials, texture and
+// non-planar pixels stay, the seam is one plane, the product with the shading is kept, bad input.
+#include "pipeline/refine/plane_flattening.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/core/equirect.h"
+#include "pipeline/core/error.h"
+
+namespace rig::refine {
+namespace {
+
+// A box room around the camera: walls at x = +-2 and z = +-2.5, the floor 1.5 m below, the
+// ceiling 1.2 m above. Depth and normals (facing the camera) exact; which surface each pixel sees.
+enum Surface { kWallPosX, kWallNegX, kWallPosZ, kWallNegZ, kFloor, kCeiling };
+
+struct Room {
+  cv::Mat depth, normal, surface;  // CV_32F, CV_32FC3, CV_8U
+  cv::Mat points;                  // CV_32FC3
+};
+
+Room boxRoom(int rows) {
+  const Equirect grid(2 * rows, rows);
+  Room room{cv::Mat(rows, 2 * rows, CV_32F), cv::Mat(rows, 2 * rows, CV_32FC3),
+            cv::Mat(rows, 2 * rows, CV_8U), cv::Mat(rows, 2 * rows, CV_32FC3)};
+  const double planes[6][2] = {{0, 2.0}, {0, -2.0}, {2, 2.5}, {2, -2.5}, {1, 1.5}, {1, -1.2}};
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < 2 * rows; ++u) {
+      const Eigen::Vector3d d = grid.direction(u, v);
+      double best = 1e9;
+      int which = 0;
+      for (int p = 0; p < 6; ++p) {
+        const double along = d[static_cast<int>(planes[p][0])];
+        if (along * planes[p][1] <= 0) continue;
+        const double t = planes[p][1] / along;
+        if (t < best) {
+          best = t;
+          which = p;
+        }
+      }
+      cv::Vec3f n(0, 0, 0);
+      n[static_cast<int>(planes[which][0])] = planes[which][1] > 0 ? -1.f : 1.f;
+      room.depth.at<float>(v, u) = static_cast<float>(best);
+      room.normal.at<cv::Vec3f>(v, u) = n;
+      room.surface.at<uchar>(v, u) = static_cast<uchar>(which);
+      const Eigen::Vector3d x = d * best;
+      room.points.at<cv::Vec3f>(v, u) = cv::Vec3f(x.x(), x.y(), x.z());
+    }
+  }
+  return room;
+}
+
+// Smooth bump of height `gain` (log) around a point of the room, sigma in metres.
+double bump(const cv::Vec3f& x, const cv::Vec3f& centre, double sigma, double gain) {
+  const cv::Vec3f d = x - centre;
+  return gain * std::exp(-d.dot(d) / (2 * sigma * sigma));
+}
+
+// Fine texture: +-2 % per pixel, a log step of at most ~0.04, under the edge threshold.
+double texture(int u, int v) {
+  return 0.02 * std::sin(1.7 * u + 2.3 * v) * std::cos(0.9 * u);
+}
+
+struct Stats {
+  double mean = 0, spread = 0;
+  int count = 0;
+};
+
+template <typename Select>
+Stats logStats(const cv::Mat& reflectance, Select select) {
+  std::vector<double> values;
+  for (int v = 0; v < reflectance.rows; ++v) {
+    for (int u = 0; u < reflectance.cols; ++u) {
+      if (!select(u, v)) continue;
+      const cv::Vec3f r = reflectance.at<cv::Vec3f>(v, u);
+      values.push_back(std::log((r[0] + r[1] + r[2]) / 3.0));
+    }
+  }
+  Stats s;
+  s.count = static_cast<int>(values.size());
+  for (double x : values) s.mean += x / s.count;
+  for (double x : values) s.spread += (x - s.mean) * (x - s.mean) / s.count;
+  s.spread = std::sqrt(s.spread);
+  return s;
+}
+
+constexpr int kRows = 128;
+
+TEST(PlaneFlattening, TakesASlowPatchOffTheCeilingAndKeepsItsTexture) {
+  const Room room = boxRoom(kRows);
+  cv::Mat reflectance(room.depth.size(), CV_32FC3);
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      const cv::Vec3f x = room.points.at<cv::Vec3f>(v, u);
+      // A lamp's glow left on the ceiling: +50 % around a point, a metre wide.
+      const double glow = room.surface.at<uchar>(v, u) == kCeiling
+                              ? bump(x, cv::Vec3f(0.8f, -1.2f, 1.0f), 0.6, std::log(1.5))
+                              : 0.0;
+      reflectance.at<cv::Vec3f>(v, u) =
+          cv::Vec3f::all(static_cast<float>(0.5 * std::exp(glow + texture(u, v))));
+    }
+  }
+  const PlaneFlattening flat = planeFlattening(reflectance, room.normal, room.depth);
+  const cv::Mat out = flattenReflectance(reflectance, flat.logField);
+  auto onCeiling = [&](int u, int v) { return room.surface.at<uchar>(v, u) == kCeiling; };
+  const Stats before = logStats(reflectance, onCeiling);
+  const Stats after = logStats(out, onCeiling);
+  ASSERT_GT(before.count, 1000);
+  EXPECT_GT(before.spread, 0.06);
+  // What is left is about the texture's own spread (0.01-0.02) and the field's edges.
+  EXPECT_LT(after.spread, 0.35 * before.spread) << before.spread << " -> " << after.spread;
+  // Six planes (the box's four walls, floor, ceiling), most of the image on them.
+  EXPECT_EQ(flat.planes, 6);
+  EXPECT_GT(flat.planeShare, 0.95);
+  // Fine texture stays: the pixel-to-pixel differences on the walls (no glow) are unchanged.
+  double changed = 0, total = 0;
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u + 1 < 2 * kRows; ++u) {
+      if (room.surface.at<uchar>(v, u) != kWallPosZ ||
+          room.surface.at<uchar>(v, u + 1) != kWallPosZ)
+        continue;
+      const double a =
+          std::log(reflectance.at<cv::Vec3f>(v, u + 1)[0] / reflectance.at<cv::Vec3f>(v, u)[0]);
+      const double b = std::log(out.at<cv::Vec3f>(v, u + 1)[0] / out.at<cv::Vec3f>(v, u)[0]);
+      changed += std::abs(a - b);
+      total += std::abs(a);
+    }
+  }
+  EXPECT_LT(changed, 0.1 * total);
+}
+
+TEST(PlaneFlattening, KeepsAPaintedPanelItsOwnLevel) {
+  const Room room = boxRoom(kRows);
+  cv::Mat reflectance(room.depth.size(), CV_32FC3);
+  auto inPanel = [&](int u, int v) {
+    const cv::Vec3f x = room.points.at<cv::Vec3f>(v, u);
+    return room.surface.at<uchar>(v, u) == kWallPosZ && std::abs(x[0]) < 0.7f && x[1] > -0.5f &&
+           x[1] < 0.8f;
+  };
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      const double paint = inPanel(u, v) ? 0.04 : 0.5;
+      reflectance.at<cv::Vec3f>(v, u) =
+          cv::Vec3f::all(static_cast<float>(paint * std::exp(texture(u, v))));
+    }
+  }
+  const PlaneFlattening flat = planeFlattening(reflectance, room.normal, room.depth);
+  const cv::Mat out = flattenReflectance(reflectance, flat.logField);
+  auto onWallOutside = [&](int u, int v) {
+    return room.surface.at<uchar>(v, u) == kWallPosZ && !inPanel(u, v);
+  };
+  const Stats panelBefore = logStats(reflectance, inPanel);
+  const Stats panelAfter = logStats(out, inPanel);
+  const Stats wallBefore = logStats(reflectance, onWallOutside);
+  const Stats wallAfter = logStats(out, onWallOutside);
+  ASSERT_GT(panelBefore.count, 200);
+  // Nothing to flatten: the panel and the wall around it keep their levels within 3 %.
+  EXPECT_NEAR(panelAfter.mean, panelBefore.mean, 0.03);
+  EXPECT_NEAR(wallAfter.mean, wallBefore.mean, 0.03);
+  double worst = 0;
+  cv::minMaxLoc(cv::abs(flat.logField), nullptr, &worst);
+  EXPECT_LT(worst, 0.05);
+}
+
+TEST(PlaneFlattening, JoinsAPatchAcrossTheSeam) {
+  const Room room = boxRoom(kRows);
+  cv::Mat reflectance(room.depth.size(), CV_32FC3);
+  // A sun patch on the wall behind the camera (z = -2.5), which the seam cuts in two.
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      const cv::Vec3f x = room.points.at<cv::Vec3f>(v, u);
+      const double sun = room.surface.at<uchar>(v, u) == kWallNegZ
+                             ? bump(x, cv::Vec3f(0.f, 0.2f, -2.5f), 0.5, std::log(2.0))
+                             : 0.0;
+      reflectance.at<cv::Vec3f>(v, u) = cv::Vec3f::all(static_cast<float>(0.4 * std::exp(sun)));
+    }
+  }
+  const PlaneFlattening flat = planeFlattening(reflectance, room.normal, room.depth);
+  const cv::Mat out = flattenReflectance(reflectance, flat.logField);
+  auto onBackWall = [&](int u, int v) { return room.surface.at<uchar>(v, u) == kWallNegZ; };
+  const Stats before = logStats(reflectance, onBackWall);
+  const Stats after = logStats(out, onBackWall);
+  EXPECT_LT(after.spread, 0.35 * before.spread) << before.spread << " -> " << after.spread;
+  // The two sides of the seam get the same field.
+  double worst = 0;
+  for (int v = 0; v < kRows; ++v) {
+    if (!onBackWall(0, v)) continue;
+    worst =
+        std::max(worst, static_cast<double>(std::abs(flat.logField.at<float>(v, 0) -
+                                                     flat.logField.at<float>(v, 2 * kRows - 1))));
+  }
+  EXPECT_LT(worst, 0.03);
+}
+
+TEST(PlaneFlattening, LeavesPixelsOffThePlanesAlone) {
+  const Room room = boxRoom(kRows);
+  cv::Mat normal = room.normal.clone();
+  cv::Mat reflectance(room.depth.size(), CV_32FC3);
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      const cv::Vec3f x = room.points.at<cv::Vec3f>(v, u);
+      const double glow = bump(x, cv::Vec3f(0.8f, -1.2f, 1.0f), 0.6, std::log(1.5));
+      reflectance.at<cv::Vec3f>(v, u) = cv::Vec3f::all(static_cast<float>(0.5 * std::exp(glow)));
+      // The ceiling's normals tilted 30 degrees (a sloped or curved surface, or unknown):
+      // no axis holds them.
+      if (room.surface.at<uchar>(v, u) == kCeiling) normal.at<cv::Vec3f>(v, u) = {0.5f, 0.866f, 0};
+    }
+  }
+  const PlaneFlattening flat = planeFlattening(reflectance, normal, room.depth);
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      if (room.surface.at<uchar>(v, u) == kCeiling) {
+        ASSERT_EQ(flat.logField.at<float>(v, u), 0.f) << u << "," << v;
+      }
+    }
+  }
+  EXPECT_EQ(flat.planes, 5);
+}
+
+TEST(PlaneFlattening, KeepsTheProductWithTheShading) {
+  cv::Mat reflectance(2, 4, CV_32FC3, cv::Scalar::all(0.3));
+  reflectance.at<cv::Vec3f>(0, 0) = cv::Vec3f::all(0.9f);
+  cv::Mat shading(2, 4, CV_32FC3, cv::Scalar(2.0, 1.5, 1.0));
+  cv::Mat field(2, 4, CV_32F, cv::Scalar(0));
+  field.at<float>(0, 1) = 0.4f;
+  field.at<float>(1, 2) = -0.5f;
+  field.at<float>(0, 0) = -0.5f;  // 0.9 x e^0.5 clips at 1
+  const cv::Mat r = flattenReflectance(reflectance, field);
+  const cv::Mat s = unflattenShading(shading, field);
+  EXPECT_NEAR(r.at<cv::Vec3f>(0, 1)[0], 0.3 * std::exp(-0.4), 1e-6);
+  EXPECT_NEAR(r.at<cv::Vec3f>(1, 2)[0], 0.3 * std::exp(0.5), 1e-6);
+  EXPECT_EQ(r.at<cv::Vec3f>(0, 0)[0], 1.f);
+  for (int v = 0; v < 2; ++v) {
+    for (int u = 1; u < 4; ++u) {
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(r.at<cv::Vec3f>(v, u)[c] * s.at<cv::Vec3f>(v, u)[c],
+                    reflectance.at<cv::Vec3f>(v, u)[c] * shading.at<cv::Vec3f>(v, u)[c], 1e-6);
+      }
+    }
+  }
+  EXPECT_TRUE(flattenReflectance(cv::Mat(), field).empty());
+}
+
+TEST(PlaneFlattening, NamesMismatchedInputs) {
+  const Room room = boxRoom(32);
+  const cv::Mat reflectance(room.depth.size(), CV_32FC3, cv::Scalar::all(0.5));
+  try {
+    planeFlattening(reflectance, room.normal, cv::Mat(16, 32, CV_32F, cv::Scalar(1)));
+    FAIL() << "a depth map of another size was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("plane flattening: the depth map is 32x16"),
+              std::string::npos)
+        << e.what();
+  }
+  cv::Mat grey;
+  cv::extractChannel(reflectance, grey, 0);
+  EXPECT_THROW(planeFlattening(grey, room.normal, room.depth), Error);
+  EXPECT_THROW(flattenReflectance(reflectance, cv::Mat(3, 3, CV_32F)), Error);
+}
+
+}  // namespace
+}  // namespace rig::refine
