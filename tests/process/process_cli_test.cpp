@@ -204,6 +204,56 @@ TEST_F(ProcessCli, OcclusionSheetIsOffByDefaultRecordedAndChangesTheShading) {
   EXPECT_FALSE(fs::exists(root_ / "sheet_bad"));
 }
 
+// The plane flattening (--plane-flattening on|off) writes its factor and records its settings
+// and planes; it moves the refined reflectance's slow variation into the shading, so their
+// product stays the image the refinement explained; a bad word or sigma is refused in one line.
+TEST_F(ProcessCli, PlaneFlatteningMovesSlowVariationIntoTheShading) {
+  std::map<std::string, cv::Mat> reflectance, shading;
+  for (const std::string mode : {"on", "off"}) {
+    SCOPED_TRACE(mode);
+    const fs::path out = root_ / ("flatten_" + mode);
+    const auto run = runRig("process " + pairArgs() + " --plane-flattening " + mode +
+                            " --quiet --out " + out.string());
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(out / "manifest.json"));
+    const bool on = mode == "on";
+    EXPECT_EQ(manifest["parameters"]["plane_flattening"]["on"].get<bool>(), on);
+    EXPECT_EQ(manifest["parameters"]["plane_flattening"]["sigma_px_at_512"].get<double>(), 15.0);
+    EXPECT_EQ(fs::exists(out / "plane_flattening.exr"), on);
+    EXPECT_EQ(manifest["files"].contains("plane_flattening.exr"), on);
+    EXPECT_EQ(manifest["seconds"].contains("flatten"), on);
+    if (on) {
+      EXPECT_GE(manifest["quality"]["flattened_planes"].get<int>(), 3) << "floor, ceiling, walls";
+      EXPECT_GT(manifest["quality"]["flattened_share"].get<double>(), 0.3);
+    }
+    reflectance[mode] = rig::readExr((out / "reflectance_refined.exr").string());
+    shading[mode] = rig::readExr((out / "shading.exr").string());
+  }
+  int moved = 0, kept = 0, unclipped = 0;
+  for (int v = 0; v < reflectance["on"].rows; ++v) {
+    for (int u = 0; u < reflectance["on"].cols; ++u) {
+      const float on = reflectance["on"].at<cv::Vec3f>(v, u)[1];
+      const float off = reflectance["off"].at<cv::Vec3f>(v, u)[1];
+      if (on >= 0.999f || off <= 1e-4f) continue;
+      ++unclipped;
+      if (std::abs(on / off - 1) > 0.01f) ++moved;
+      const double productOn = on * shading["on"].at<cv::Vec3f>(v, u)[1];
+      const double productOff = off * shading["off"].at<cv::Vec3f>(v, u)[1];
+      if (std::abs(productOn - productOff) <= 1e-4 + 1e-3 * std::abs(productOff)) ++kept;
+    }
+  }
+  EXPECT_GT(moved, unclipped / 10) << "the flattening changed too little";
+  EXPECT_GT(kept, unclipped * 99 / 100) << "reflectance x shading was not kept";
+  const auto bad = runRig("process " + pairArgs() + " --plane-flattening maybe --quiet --out " +
+                          (root_ / "flatten_bad").string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(bad, 2, "--plane-flattening"));
+  EXPECT_FALSE(fs::exists(root_ / "flatten_bad"));
+  const auto badSigma = runRig("process " + pairArgs() + " --flatten-sigma 0 --quiet --out " +
+                               (root_ / "flatten_bad").string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(badSigma, 2, "--flatten-sigma"));
+  EXPECT_FALSE(fs::exists(root_ / "flatten_bad"));
+}
+
 // With the net run reduced (here 128 rows of a 256-row room), the image's detail goes back into
 // its enlarged reflectance by default (--net-detail 1): manifest.json records it, and the coarse
 // reflectance has more fine structure than the plain enlargement (--net-detail 0).
