@@ -348,8 +348,9 @@ ProcessResult processCapture(const Capture& capture, const rnnet::Model* model,
     // Timed on its own, inside the refinement's progress step, like the gloss correction.
     started = Clock::now();
     cpuStarted = processCpuSeconds();
-    result.flattening = refine::planeFlattening(result.reflectanceRefined, result.normal,
-                                                result.depth.depth, options.flattening);
+    result.flattening =
+        refine::planeFlattening(result.reflectanceRefined, result.normal, result.depth.depth,
+                                options.flattening, options.threads);
     result.reflectanceRefined =
         refine::flattenReflectance(result.reflectanceRefined, result.flattening.logField);
     result.shadingRefined =

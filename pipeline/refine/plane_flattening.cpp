@@ -13,6 +13,7 @@
 
 #include "pipeline/core/equirect.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/parallel_for.h"
 #include "pipeline/normals/manhattan.h"
 
 namespace rig::refine {
@@ -146,7 +147,8 @@ void addPlanesOfAxis(const cv::Vec3f& axis, const cv::Mat& normal, const cv::Mat
 }  // namespace
 
 PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat& normal,
-                                const cv::Mat& depth, const PlaneFlatteningOptions& options) {
+                                const cv::Mat& depth, const PlaneFlatteningOptions& options,
+                                int threads) {
   requireEquirect(reflectanceLinear, "plane flattening: reflectance");
   const cv::Size size = reflectanceLinear.size();
   requireMap(reflectanceLinear, CV_32FC3, size, "the reflectance");
@@ -194,8 +196,12 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
   result.logField = cv::Mat(size, CV_32F, cv::Scalar(0));
   const double sigma = options.sigmaPixels * rows / 512.0;
   const double minRegionPixels = options.minRegionShare * pixels;
-  double regionPixels = 0, planePixels = 0;
-  for (const cv::Mat& plane : planes.masks) {
+  // Planes are disjoint, so each writes its own pixels of the field: one plane per thread.
+  const int planeCount = static_cast<int>(planes.masks.size());
+  std::vector<double> regionPixels(planeCount, 0), planePixels(planeCount, 0);
+  std::vector<char> flattened(planeCount, 0);
+  parallelFor(planeCount, threads, 1, [&](int index) {
+    const cv::Mat& plane = planes.masks[index];
     cv::Mat inner = plane & (edge < options.edgeLog);
     cv::Mat labels;
     const int count = cv::connectedComponents(inner, labels, 4, CV_32S);
@@ -206,12 +212,19 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
       if (a > 0 && b > 0) parent[findRoot(parent, a)] = findRoot(parent, b);
     }
     std::vector<std::vector<float>> values(count);
+    int firstRow = rows, lastRow = -1;
     for (int v = 0; v < rows; ++v) {
+      int* label = labels.ptr<int>(v);
+      const float* luminance = logLuminance.ptr<float>(v);
+      const uchar* on = plane.ptr<uchar>(v);
       for (int u = 0; u < cols; ++u) {
-        int& label = labels.at<int>(v, u);
-        if (label == 0) continue;
-        label = findRoot(parent, label);
-        values[label].push_back(logLuminance.at<float>(v, u));
+        if (on[u]) {
+          firstRow = std::min(firstRow, v);
+          lastRow = v;
+        }
+        if (label[u] == 0) continue;
+        label[u] = findRoot(parent, label[u]);
+        values[label[u]].push_back(luminance[u]);
       }
     }
     std::vector<float> median(count, 0.f);
@@ -221,31 +234,39 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
       median[label] = medianOf(values[label]);
       setsField[label] = 1;
     }
-    cv::Mat residual(size, CV_32F, cv::Scalar(0)), weight(size, CV_32F, cv::Scalar(0));
-    for (int v = 0; v < rows; ++v) {
+    // The blur needs only the plane's rows and the kernel's reach around them; beyond are zeros.
+    const int reach = static_cast<int>(4 * sigma) + 1;
+    const cv::Range band(std::max(0, firstRow - reach), std::min(rows, lastRow + 1 + reach));
+    cv::Mat residual(band.size(), cols, CV_32F, cv::Scalar(0));
+    cv::Mat weight(band.size(), cols, CV_32F, cv::Scalar(0));
+    for (int v = band.start; v < band.end; ++v) {
+      const int* label = labels.ptr<int>(v);
+      const float* luminance = logLuminance.ptr<float>(v);
       for (int u = 0; u < cols; ++u) {
-        const int label = labels.at<int>(v, u);
-        if (label == 0 || !setsField[label]) continue;
-        residual.at<float>(v, u) = logLuminance.at<float>(v, u) - median[label];
-        weight.at<float>(v, u) = 1.f;
-        ++regionPixels;
+        if (label[u] == 0 || !setsField[label[u]]) continue;
+        residual.at<float>(v - band.start, u) = luminance[u] - median[label[u]];
+        weight.at<float>(v - band.start, u) = 1.f;
+        ++regionPixels[index];
       }
     }
-    if (cv::countNonZero(weight) == 0) continue;
+    if (regionPixels[index] == 0) return;
     const cv::Mat blurredResidual = blurWrapped(residual, sigma);
     const cv::Mat blurredWeight = blurWrapped(weight, sigma);
-    for (int v = 0; v < rows; ++v) {
+    for (int v = band.start; v < band.end; ++v) {
+      const uchar* on = plane.ptr<uchar>(v);
+      float* field = result.logField.ptr<float>(v);
       for (int u = 0; u < cols; ++u) {
-        if (!plane.at<uchar>(v, u)) continue;
-        const float w = blurredWeight.at<float>(v, u);
-        result.logField.at<float>(v, u) = w > 1e-3f ? blurredResidual.at<float>(v, u) / w : 0.f;
-        ++planePixels;
+        if (!on[u]) continue;
+        const float w = blurredWeight.at<float>(v - band.start, u);
+        field[u] = w > 1e-3f ? blurredResidual.at<float>(v - band.start, u) / w : 0.f;
+        ++planePixels[index];
       }
     }
-    ++result.planes;
-  }
-  result.planeShare = planePixels / pixels;
-  result.regionShare = regionPixels / pixels;
+    flattened[index] = 1;
+  });
+  for (int index = 0; index < planeCount; ++index) result.planes += flattened[index];
+  result.planeShare = std::accumulate(planePixels.begin(), planePixels.end(), 0.0) / pixels;
+  result.regionShare = std::accumulate(regionPixels.begin(), regionPixels.end(), 0.0) / pixels;
   return result;
 }
 

@@ -44,9 +44,10 @@ struct PlaneFlattening {
 // the seam. reflectanceLinear: CV_32FC3 in [0, 1]; normal: CV_32FC3 unit normals facing the
 // camera (zero = unknown); depth: CV_32F radial metres (0 = invalid); all the same size, W = 2H.
 // Throws rig::Error naming what is wrong for other sizes or types. Without any wall normal the
-// horizontal axes are skipped.
+// horizontal axes are skipped. The result does not depend on the thread count.
 PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat& normal,
-                                const cv::Mat& depth, const PlaneFlatteningOptions& options = {});
+                                const cv::Mat& depth, const PlaneFlatteningOptions& options = {},
+                                int threads = 2);
 
 // reflectance / exp(logField), clipped to [0, 1], and shading x exp(logField) (either may be
 // empty, then the result is too).
