@@ -196,10 +196,12 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
   result.logField = cv::Mat(size, CV_32F, cv::Scalar(0));
   const double sigma = options.sigmaPixels * rows / 512.0;
   const double minRegionPixels = options.minRegionShare * pixels;
-  // Planes are disjoint, so each writes its own pixels of the field: one plane per thread.
+  // One plane per thread, each field kept apart and summed after.
   const int planeCount = static_cast<int>(planes.masks.size());
   std::vector<double> regionPixels(planeCount, 0), planePixels(planeCount, 0);
   std::vector<char> flattened(planeCount, 0);
+  std::vector<cv::Mat> contributions(planeCount);
+  std::vector<cv::Range> bands(planeCount);
   parallelFor(planeCount, threads, 1, [&](int index) {
     const cv::Mat& plane = planes.masks[index];
     cv::Mat inner = plane & (edge < options.edgeLog);
@@ -252,18 +254,35 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
     if (regionPixels[index] == 0) return;
     const cv::Mat blurredResidual = blurWrapped(residual, sigma);
     const cv::Mat blurredWeight = blurWrapped(weight, sigma);
+    cv::Mat membership;
+    if (options.feather) {
+      cv::Mat mask;
+      plane.rowRange(band).convertTo(mask, CV_32F);
+      membership = blurWrapped(mask, sigma);
+    }
+    cv::Mat& field = contributions[index];
+    field = cv::Mat(band.size(), cols, CV_32F, cv::Scalar(0));
+    bands[index] = band;
     for (int v = band.start; v < band.end; ++v) {
       const uchar* on = plane.ptr<uchar>(v);
-      float* field = result.logField.ptr<float>(v);
+      float* out = field.ptr<float>(v - band.start);
       for (int u = 0; u < cols; ++u) {
-        if (!on[u]) continue;
+        if (on[u]) ++planePixels[index];
+        if (!options.feather && !on[u]) continue;
         const float w = blurredWeight.at<float>(v - band.start, u);
-        field[u] = w > 1e-3f ? blurredResidual.at<float>(v - band.start, u) / w : 0.f;
-        ++planePixels[index];
+        if (w <= 1e-3f) continue;
+        const float value = blurredResidual.at<float>(v - band.start, u) / w;
+        out[u] = options.feather ? value * membership.at<float>(v - band.start, u) : value;
       }
     }
     flattened[index] = 1;
   });
+  // Summed in plane order, so the result does not depend on the threads.
+  for (int index = 0; index < planeCount; ++index) {
+    if (!flattened[index]) continue;
+    cv::Mat rows = result.logField.rowRange(bands[index]);
+    rows += contributions[index];
+  }
   for (int index = 0; index < planeCount; ++index) result.planes += flattened[index];
   result.planeShare = std::accumulate(planePixels.begin(), planePixels.end(), 0.0) / pixels;
   result.regionShare = std::accumulate(regionPixels.begin(), regionPixels.end(), 0.0) / pixels;

@@ -28,6 +28,11 @@ struct PlaneFlatteningOptions {
   double axisCosine = 0.95;
   // Planes smaller than this share of the image are left alone.
   double minPlaneShare = 0.01;
+  // Each plane's field times its blurred membership (the share of the plane's pixels within the
+  // blur's reach), summed over the planes and applied everywhere: it fades out at a plane's
+  // ragged border and into its holes instead of stopping there (real rooms' normals and depth
+  // leave both). false: each plane's field on its own pixels only.
+  bool feather = true;
 };
 
 struct PlaneFlattening {

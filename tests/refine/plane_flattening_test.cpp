@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "pipeline/core/equirect.h"
 #include "pipeline/core/error.h"
@@ -171,12 +172,13 @@ TEST(PlaneFlattening, KeepsAPaintedPanelItsOwnLevel) {
 TEST(PlaneFlattening, JoinsAPatchAcrossTheSeam) {
   const Room room = boxRoom(kRows);
   cv::Mat reflectance(room.depth.size(), CV_32FC3);
-  // A sun patch on the wall behind the camera (z = -2.5), which the seam cuts in two.
+  // A sun patch on the wall behind the camera (z = -2.5), which the seam (x = 0) cuts in two
+  // unequal parts: apart, each would be flattened towards its own median.
   for (int v = 0; v < kRows; ++v) {
     for (int u = 0; u < 2 * kRows; ++u) {
       const cv::Vec3f x = room.points.at<cv::Vec3f>(v, u);
       const double sun = room.surface.at<uchar>(v, u) == kWallNegZ
-                             ? bump(x, cv::Vec3f(0.f, 0.2f, -2.5f), 0.5, std::log(2.0))
+                             ? bump(x, cv::Vec3f(0.6f, 0.2f, -2.5f), 0.5, std::log(2.0))
                              : 0.0;
       reflectance.at<cv::Vec3f>(v, u) = cv::Vec3f::all(static_cast<float>(0.4 * std::exp(sun)));
     }
@@ -187,15 +189,19 @@ TEST(PlaneFlattening, JoinsAPatchAcrossTheSeam) {
   const Stats before = logStats(reflectance, onBackWall);
   const Stats after = logStats(out, onBackWall);
   EXPECT_LT(after.spread, 0.35 * before.spread) << before.spread << " -> " << after.spread;
-  // The two sides of the seam get the same field.
-  double worst = 0;
+  // The field is as smooth across the seam as between any other two columns of that wall.
+  double atSeam = 0, elsewhere = 0;
   for (int v = 0; v < kRows; ++v) {
-    if (!onBackWall(0, v)) continue;
-    worst =
-        std::max(worst, static_cast<double>(std::abs(flat.logField.at<float>(v, 0) -
-                                                     flat.logField.at<float>(v, 2 * kRows - 1))));
+    for (int u = 0; u < 2 * kRows; ++u) {
+      const int next = (u + 1) % (2 * kRows);
+      if (!onBackWall(u, v) || !onBackWall(next, v)) continue;
+      const double step =
+          std::abs(flat.logField.at<float>(v, next) - flat.logField.at<float>(v, u));
+      (next == 0 ? atSeam : elsewhere) = std::max(next == 0 ? atSeam : elsewhere, step);
+    }
   }
-  EXPECT_LT(worst, 0.03);
+  EXPECT_GT(elsewhere, 0.0);
+  EXPECT_LE(atSeam, 1.5 * elsewhere) << atSeam << " at the seam, " << elsewhere << " elsewhere";
 }
 
 TEST(PlaneFlattening, LeavesPixelsOffThePlanesAlone) {
@@ -212,15 +218,89 @@ TEST(PlaneFlattening, LeavesPixelsOffThePlanesAlone) {
       if (room.surface.at<uchar>(v, u) == kCeiling) normal.at<cv::Vec3f>(v, u) = {0.5f, 0.866f, 0};
     }
   }
+  // Without feathering the ceiling keeps its values exactly.
+  PlaneFlatteningOptions sharp;
+  sharp.feather = false;
+  const PlaneFlattening hard = planeFlattening(reflectance, normal, room.depth, sharp);
+  EXPECT_EQ(hard.planes, 5);
+  // Feathered, the walls' fields fade into it within the blur's reach (4 sigma) and no further.
   const PlaneFlattening flat = planeFlattening(reflectance, normal, room.depth);
+  EXPECT_EQ(flat.planes, 5);
+  cv::Mat offPlanes(room.depth.size(), CV_8U);
   for (int v = 0; v < kRows; ++v) {
     for (int u = 0; u < 2 * kRows; ++u) {
-      if (room.surface.at<uchar>(v, u) == kCeiling) {
+      offPlanes.at<uchar>(v, u) = room.surface.at<uchar>(v, u) == kCeiling ? 255 : 0;
+    }
+  }
+  cv::Mat distance;
+  cv::distanceTransform(offPlanes, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const double reach = 4 * PlaneFlatteningOptions().sigmaPixels * kRows / 512.0 + 1;
+  int far = 0, near = 0;
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      if (room.surface.at<uchar>(v, u) != kCeiling) continue;
+      ASSERT_EQ(hard.logField.at<float>(v, u), 0.f) << u << "," << v;
+      if (distance.at<float>(v, u) > reach + 1) {
         ASSERT_EQ(flat.logField.at<float>(v, u), 0.f) << u << "," << v;
+        ++far;
+      } else if (flat.logField.at<float>(v, u) != 0.f) {
+        ++near;
       }
     }
   }
-  EXPECT_EQ(flat.planes, 5);
+  EXPECT_GT(far, 1000);
+  EXPECT_GT(near, 100) << "the walls' field did not fade into the ceiling";
+}
+
+// A hole in a plane's mask (unknown normals over part of the ceiling, as real rooms' stereo and
+// lamps leave): the sharp field stops at its border, a step in the reflectance that was not in
+// the image; the feathered one fades into it. The threads do not change a value.
+TEST(PlaneFlattening, FadesIntoAHoleInsteadOfSteppingAtIt) {
+  const Room room = boxRoom(kRows);
+  cv::Mat normal = room.normal.clone();
+  cv::Mat reflectance(room.depth.size(), CV_32FC3);
+  const cv::Vec3f lamp(0.8f, -1.2f, 1.0f);
+  auto inHole = [&](int u, int v) {
+    const cv::Vec3f d = room.points.at<cv::Vec3f>(v, u) - lamp;
+    return room.surface.at<uchar>(v, u) == kCeiling && std::abs(d[0]) < 0.3f &&
+           std::abs(d[2]) < 0.3f;
+  };
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      const double glow = room.surface.at<uchar>(v, u) == kCeiling
+                              ? bump(room.points.at<cv::Vec3f>(v, u), lamp, 0.6, std::log(1.5))
+                              : 0.0;
+      reflectance.at<cv::Vec3f>(v, u) = cv::Vec3f::all(static_cast<float>(0.5 * std::exp(glow)));
+      if (inHole(u, v)) normal.at<cv::Vec3f>(v, u) = cv::Vec3f(0, 0, 0);
+    }
+  }
+  PlaneFlatteningOptions sharp;
+  sharp.feather = false;
+  auto largestStepAtTheHole = [&](const cv::Mat& out) {
+    double largest = 0;
+    for (int v = 1; v < kRows - 1; ++v) {
+      for (int u = 1; u < 2 * kRows - 1; ++u) {
+        if (!inHole(u, v)) continue;
+        for (const auto& [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          if (inHole(u + du, v + dv) || room.surface.at<uchar>(v + dv, u + du) != kCeiling)
+            continue;
+          largest = std::max(largest, std::abs(std::log(double(out.at<cv::Vec3f>(v, u)[0]) /
+                                                        out.at<cv::Vec3f>(v + dv, u + du)[0])));
+        }
+      }
+    }
+    return largest;
+  };
+  const PlaneFlattening hard = planeFlattening(reflectance, normal, room.depth, sharp);
+  const PlaneFlattening soft = planeFlattening(reflectance, normal, room.depth);
+  const double hardStep = largestStepAtTheHole(flattenReflectance(reflectance, hard.logField));
+  const double softStep = largestStepAtTheHole(flattenReflectance(reflectance, soft.logField));
+  EXPECT_GT(hardStep, 0.15) << "the hole should sit inside the glow";
+  EXPECT_LT(softStep, 0.5 * hardStep);
+  const PlaneFlattening alone = planeFlattening(reflectance, normal, room.depth, {}, 1);
+  const PlaneFlattening three = planeFlattening(reflectance, normal, room.depth, {}, 3);
+  EXPECT_EQ(cv::norm(alone.logField, soft.logField, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(three.logField, soft.logField, cv::NORM_INF), 0.0);
 }
 
 TEST(PlaneFlattening, KeepsTheProductWithTheShading) {
