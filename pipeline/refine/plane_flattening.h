@@ -18,8 +18,9 @@
 namespace rig::refine {
 
 struct PlaneFlatteningOptions {
-  // Gaussian sigma of the field, pixels at 512 rows (scaled with the image height).
-  double sigmaPixels = 15;
+  // Gaussian sigma of the field, pixels at 512 rows (scaled with the image height). 8 was the
+  // better of 8 and 15 on 59 held-out rooms (pipeline/refine/README.md, "Plane flattening").
+  double sigmaPixels = 8;
   // A material edge: neighbours whose log reflectance differs by more than this in a channel.
   double edgeLog = 0.1;
   // Regions smaller than this share of the image carry no field of their own.

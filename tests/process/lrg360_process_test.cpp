@@ -1,14 +1,9 @@
 // `rig process` end to end on the lrg360 synthetic scenes (up.png + down.png, baseline 0.20 m,
 // the shipped int8 net) against the scores of the paper's published results there
-// (../shared/data/README.md). Guards what we beat (normals on both scenes, reflectance on the
-// classroom) and keeps the bedroom's reflectance, which does not beat the paper yet, from
-// sliding back past the shipped figure (v9, v6's net with two more pairs of reflectance decoders
-// averaged in, one of them trained with sun-lit rooms, int8 calibrated on stereo depth, the
-// mirrored net run, the image's detail put back into the enlarged reflectance, the floors'
-// unexplained light out of the refinement's data term: 0.0198 / 0.0261; bound 3 % above it,
-// room for floating-point differences between compilers and ISAs).
-// Skips without
-// ../shared/data.
+// (../shared/data/README.md): normals and refined reflectance, full and mid, on both scenes must
+// beat the paper's. The bedroom's reflectance has done so since session 27's plane flattening
+// (0.0173 / 0.0227 against 0.0178 / 0.0233, a margin of 2.6 %, room for floating-point
+// differences between compilers and ISAs). Skips without ../shared/data.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -27,7 +22,7 @@ using rig::testing::runRig;
 struct Bounds {
   const char* scene;
   double normalFull, normalMid;  // the paper's, to beat
-  double smseFull, smseMid;      // the paper's (classroom) or ours + 3 % (bedroom)
+  double smseFull, smseMid;      // the paper's, to beat
 };
 
 void PrintTo(const Bounds& bounds, std::ostream* os) {
@@ -68,7 +63,7 @@ TEST_P(Lrg360Process, ScoresStayBelowTheirBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Lrg360Process,
-                         ::testing::Values(Bounds{"bedroom", 12.69, 16.94, 0.0204, 0.0270},
+                         ::testing::Values(Bounds{"bedroom", 12.69, 16.94, 0.0178, 0.0233},
                                            Bounds{"classroom", 14.20, 17.97, 0.0108, 0.0133}),
                          [](const ::testing::TestParamInfo<Bounds>& info) {
                            return std::string(info.param.scene);

@@ -204,21 +204,22 @@ TEST_F(ProcessCli, OcclusionSheetIsOffByDefaultRecordedAndChangesTheShading) {
   EXPECT_FALSE(fs::exists(root_ / "sheet_bad"));
 }
 
-// The plane flattening (--plane-flattening on|off) writes its factor and records its settings
-// and planes; it moves the refined reflectance's slow variation into the shading, so their
-// product stays the image the refinement explained; a bad word or sigma is refused in one line.
+// The plane flattening is on by default: it writes its factor and records its settings and
+// planes, `--plane-flattening off` leaves all of that out; it moves the refined reflectance's slow
+// variation into the shading, so their product stays the image the refinement explained; a bad word
+// or sigma is refused in one line.
 TEST_F(ProcessCli, PlaneFlatteningMovesSlowVariationIntoTheShading) {
   std::map<std::string, cv::Mat> reflectance, shading;
   for (const std::string mode : {"on", "off"}) {
     SCOPED_TRACE(mode);
     const fs::path out = root_ / ("flatten_" + mode);
-    const auto run = runRig("process " + pairArgs() + " --plane-flattening " + mode +
-                            " --quiet --out " + out.string());
+    const std::string flags = mode == "on" ? "" : " --plane-flattening off";
+    const auto run = runRig("process " + pairArgs() + flags + " --quiet --out " + out.string());
     ASSERT_EQ(run.exitCode, 0) << run.output;
     const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(out / "manifest.json"));
     const bool on = mode == "on";
     EXPECT_EQ(manifest["parameters"]["plane_flattening"]["on"].get<bool>(), on);
-    EXPECT_EQ(manifest["parameters"]["plane_flattening"]["sigma_px_at_512"].get<double>(), 15.0);
+    EXPECT_EQ(manifest["parameters"]["plane_flattening"]["sigma_px_at_512"].get<double>(), 8.0);
     EXPECT_EQ(fs::exists(out / "plane_flattening.exr"), on);
     EXPECT_EQ(manifest["files"].contains("plane_flattening.exr"), on);
     EXPECT_EQ(manifest["seconds"].contains("flatten"), on);

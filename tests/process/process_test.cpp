@@ -38,12 +38,15 @@ TEST_F(ProcessRoom, ProducesEveryOutputFiniteAndPlausible) {
                      [&](const std::string& stage, int, int) { stages.push_back(stage); });
   EXPECT_EQ(stages, (std::vector<std::string>{"depth", "envlight", "rnnet", "shading", "refine",
                                               "lighting"}));
-  // Each stage timed, and the gloss correction on its own inside the refinement's step.
+  // Each stage timed, and the gloss correction and the plane flattening on their own inside the
+  // refinement's step.
   std::vector<std::string> timed;
   for (const StageTime& t : result.times) timed.push_back(t.stage);
   EXPECT_EQ(timed, (std::vector<std::string>{"depth", "envlight", "rnnet", "shading", "refine",
-                                             "gloss", "lighting"}));
+                                             "gloss", "flatten", "lighting"}));
   EXPECT_EQ(result.gloss.factor.size(), cv::Size(256, 128));
+  EXPECT_EQ(result.flattening.logField.size(), cv::Size(256, 128));
+  EXPECT_GE(result.flattening.planes, 3) << "floor, ceiling and walls";
   for (const cv::Mat* m :
        {&result.depth.depth, &result.normal, &result.reflectanceCoarse, &result.reflectanceRefined,
         &result.shadingInitial, &result.shadingRefined}) {
@@ -203,31 +206,51 @@ TEST(ProcessFloorReflection, DarkensAGlossyFloorOnly) {
 struct GlossRun {
   double off = 0, on = 0, darkened = 0;
 };
-GlossRun glossRun(uint32_t seed, synth::RoomStyle style, bool specular, int rows = 256) {
+// A rendered rig synth room as `rig process` sees it, and its true reflectance (sRGB).
+struct RenderedCapture {
+  Capture capture;
+  cv::Mat truth;
+};
+RenderedCapture renderedCapture(uint32_t seed, synth::RoomStyle style, bool specular, int rows,
+                                bool sun = false) {
   synth::SynthOptions room;
   room.seed = seed;
   room.style = style;
   room.specular = specular;
+  room.sun = sun;
   room.width = 2 * rows;
   room.height = rows;
   room.supersample = 1;
   const synth::SynthResult rendered = synth::synthesize(room);
-  Capture capture;
-  capture.top = linearToSrgb8(rendered.top.radiance, static_cast<float>(rendered.exposure));
-  capture.bottom = linearToSrgb8(rendered.bottom.radiance, static_cast<float>(rendered.exposure));
+  RenderedCapture out;
+  out.capture.top = linearToSrgb8(rendered.top.radiance, static_cast<float>(rendered.exposure));
+  out.capture.bottom =
+      linearToSrgb8(rendered.bottom.radiance, static_cast<float>(rendered.exposure));
+  out.truth = linearToSrgb8(rendered.top.reflectance);
+  return out;
+}
+
+double refinedSmse(const ProcessResult& result, const cv::Mat& truth) {
+  return eval::reflectanceSmse(linearToSrgb8(result.reflectanceRefined), truth, eval::Region::Full);
+}
+
+GlossRun glossRun(uint32_t seed, synth::RoomStyle style, bool specular, int rows = 256) {
+  const RenderedCapture rendered = renderedCapture(seed, style, specular, rows);
+  const Capture& capture = rendered.capture;
   const rnnet::Model model =
       rnnet::Model::load(rnnet::findShippedModel(rnnet::kShippedInt8Model, "gloss test"));
   ProcessOptions options;
   options.probes = {Eigen::Vector3d(0, 0, 0.5)};
+  // The gloss correction's own effect, as it was chosen (before the plane flattening existed).
+  options.planeFlattening = false;
   EXPECT_TRUE(glossCorrectionRuns(options, false)) << "on by default with our matcher";
   const ProcessResult on = processCapture(capture, &model, options);
   options.glossCorrection = ProcessOptions::GlossMode::Off;
   const ProcessResult off = processCapture(capture, &model, options);
   EXPECT_TRUE(off.gloss.factor.empty());
-  const cv::Mat truth = linearToSrgb8(rendered.top.reflectance);
   GlossRun run;
-  run.off = eval::reflectanceSmse(linearToSrgb8(off.reflectanceRefined), truth, eval::Region::Full);
-  run.on = eval::reflectanceSmse(linearToSrgb8(on.reflectanceRefined), truth, eval::Region::Full);
+  run.off = refinedSmse(off, rendered.truth);
+  run.on = refinedSmse(on, rendered.truth);
   run.darkened = on.gloss.darkenedShare;
   std::printf(
       "seed %u: refined sMSE %.5f without, %.5f with the gloss correction (%.1f %% darkened)\n",
@@ -270,6 +293,28 @@ TEST(ProcessGlossCorrection, FindsAlmostNoGlossInAMatteRoom) {
   const GlossRun matte = glossRun(9014, synth::RoomStyle::Classic, false);
   EXPECT_LT(matte.darkened, 0.02);
   EXPECT_LT(matte.on, 1.3 * matte.off);
+}
+
+// The plane flattening end to end with the shipped net, on a sun-lit noir room it was neither
+// chosen nor scored on (seed first + 14, at 512 rows, the size it was chosen at; at 256 rows its
+// blur is coarse against the room and the gain small, 2.6 %): the refined error drops (the
+// held-out sun noir sets: 0.930x), the normals do not move.
+TEST(ProcessPlaneFlattening, LowersTheRefinedErrorOfAnUnseenSunLitRoom) {
+  const rnnet::Model model =
+      rnnet::Model::load(rnnet::findShippedModel(rnnet::kShippedInt8Model, "flattening test"));
+  const RenderedCapture rendered = renderedCapture(49114, synth::RoomStyle::Noir, true, 512, true);
+  ProcessOptions options;
+  options.probes = {Eigen::Vector3d(0, 0, 0.5)};
+  EXPECT_TRUE(options.planeFlattening) << "on by default";
+  const ProcessResult on = processCapture(rendered.capture, &model, options);
+  options.planeFlattening = false;
+  const ProcessResult off = processCapture(rendered.capture, &model, options);
+  EXPECT_TRUE(off.flattening.logField.empty());
+  const double withIt = refinedSmse(on, rendered.truth);
+  const double without = refinedSmse(off, rendered.truth);
+  std::printf("refined sMSE %.5f without, %.5f with the plane flattening\n", without, withIt);
+  EXPECT_LT(withIt, 0.97 * without);
+  EXPECT_EQ(cv::norm(on.normal, off.normal, cv::NORM_INF), 0.0);
 }
 
 }  // namespace

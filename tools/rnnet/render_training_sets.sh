@@ -8,8 +8,8 @@
 #   --list   print the sets and their render_dataset.sh arguments, render nothing
 # Render times per room at 512x1024 measured here in session 9 (2 cores, while other work ran):
 # classic specular 11 s, noir 17 s, classroom 33 s, plus about 1 s of stereo depth; 256x512 takes
-# about a quarter. All of it (2156 rooms at 256x512, 226 held-out and fit rooms at 512x1024, as of
-# session 25): 3-4 hours.
+# about a quarter. All of it (2156 rooms at 256x512, 261 held-out and fit rooms at 512x1024, as of
+# session 27): 3-4 hours.
 set -euo pipefail
 rig=${1:?rig binary}; root=${2:?output root}; shift 2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -69,6 +69,15 @@ sets=(
   "fourth5-noir 49020 49024 512x1024 stereo noir specular"
   "fourth5-classroom 59020 59024 512x1024 stereo classroom specular"
   "fourth5-sun-noir 49120 49124 512x1024 stereo noir specular-sun"
+  # Session 27: "sixth five" (first+30..34, never rendered before) confirmed the plane flattening
+  # chosen on fourth5-* and gloss-fit-* (pipeline/refine/README.md, "Plane flattening").
+  "sixth5-classic 9030 9034 512x1024 stereo classic matte"
+  "sixth5-dark 29030 29034 512x1024 stereo dark matte"
+  "sixth5-spec-classic 9130 9134 512x1024 stereo classic specular"
+  "sixth5-spec-dark 29130 29134 512x1024 stereo dark specular"
+  "sixth5-noir 49030 49034 512x1024 stereo noir specular"
+  "sixth5-classroom 59030 59034 512x1024 stereo classroom specular"
+  "sixth5-sun-noir 49130 49134 512x1024 stereo noir specular-sun"
 )
 known=" $(for s in "${sets[@]}"; do echo -n "${s%% *} "; done)"
 for want in "$@"; do
