@@ -1,5 +1,6 @@
-// Tests of the plane flattening: slow variation on a plane goes, materials, texture and
-// non-planar pixels stay, the seam is one plane, the product with the shading is kept, bad input.
+// Tests of the plane flattening on an analytic box room (tools/synth/box_room.h): slow variation
+// on a plane goes, materials, texture and non-planar pixels stay, the seam is one plane, the
+// product with the shading is kept, bad input.
 #include "pipeline/refine/plane_flattening.h"
 
 #include <gtest/gtest.h>
@@ -11,51 +12,16 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/core/equirect.h"
 #include "pipeline/core/error.h"
+#include "tools/synth/box_room.h"
 
 namespace rig::refine {
 namespace {
 
-// A box room around the camera: walls at x = +-2 and z = +-2.5, the floor 1.5 m below, the
-// ceiling 1.2 m above. Depth and normals (facing the camera) exact; which surface each pixel sees.
-enum Surface { kWallPosX, kWallNegX, kWallPosZ, kWallNegZ, kFloor, kCeiling };
-
-struct Room {
-  cv::Mat depth, normal, surface;  // CV_32F, CV_32FC3, CV_8U
-  cv::Mat points;                  // CV_32FC3
-};
-
-Room boxRoom(int rows) {
-  const Equirect grid(2 * rows, rows);
-  Room room{cv::Mat(rows, 2 * rows, CV_32F), cv::Mat(rows, 2 * rows, CV_32FC3),
-            cv::Mat(rows, 2 * rows, CV_8U), cv::Mat(rows, 2 * rows, CV_32FC3)};
-  const double planes[6][2] = {{0, 2.0}, {0, -2.0}, {2, 2.5}, {2, -2.5}, {1, 1.5}, {1, -1.2}};
-  for (int v = 0; v < rows; ++v) {
-    for (int u = 0; u < 2 * rows; ++u) {
-      const Eigen::Vector3d d = grid.direction(u, v);
-      double best = 1e9;
-      int which = 0;
-      for (int p = 0; p < 6; ++p) {
-        const double along = d[static_cast<int>(planes[p][0])];
-        if (along * planes[p][1] <= 0) continue;
-        const double t = planes[p][1] / along;
-        if (t < best) {
-          best = t;
-          which = p;
-        }
-      }
-      cv::Vec3f n(0, 0, 0);
-      n[static_cast<int>(planes[which][0])] = planes[which][1] > 0 ? -1.f : 1.f;
-      room.depth.at<float>(v, u) = static_cast<float>(best);
-      room.normal.at<cv::Vec3f>(v, u) = n;
-      room.surface.at<uchar>(v, u) = static_cast<uchar>(which);
-      const Eigen::Vector3d x = d * best;
-      room.points.at<cv::Vec3f>(v, u) = cv::Vec3f(x.x(), x.y(), x.z());
-    }
-  }
-  return room;
-}
+using synth::BoxRoom;
+using synth::boxRoom;
+constexpr int kWallPosZ = synth::kWallPosZ, kWallNegZ = synth::kWallNegZ;
+constexpr int kCeiling = synth::kBoxCeiling;
 
 // Smooth bump of height `gain` (log) around a point of the room, sigma in metres.
 double bump(const cv::Vec3f& x, const cv::Vec3f& centre, double sigma, double gain) {
@@ -94,7 +60,7 @@ Stats logStats(const cv::Mat& reflectance, Select select) {
 constexpr int kRows = 128;
 
 TEST(PlaneFlattening, TakesASlowPatchOffTheCeilingAndKeepsItsTexture) {
-  const Room room = boxRoom(kRows);
+  const BoxRoom room = boxRoom(kRows);
   cv::Mat reflectance(room.depth.size(), CV_32FC3);
   for (int v = 0; v < kRows; ++v) {
     for (int u = 0; u < 2 * kRows; ++u) {
@@ -137,7 +103,7 @@ TEST(PlaneFlattening, TakesASlowPatchOffTheCeilingAndKeepsItsTexture) {
 }
 
 TEST(PlaneFlattening, KeepsAPaintedPanelItsOwnLevel) {
-  const Room room = boxRoom(kRows);
+  const BoxRoom room = boxRoom(kRows);
   cv::Mat reflectance(room.depth.size(), CV_32FC3);
   auto inPanel = [&](int u, int v) {
     const cv::Vec3f x = room.points.at<cv::Vec3f>(v, u);
@@ -170,7 +136,7 @@ TEST(PlaneFlattening, KeepsAPaintedPanelItsOwnLevel) {
 }
 
 TEST(PlaneFlattening, JoinsAPatchAcrossTheSeam) {
-  const Room room = boxRoom(kRows);
+  const BoxRoom room = boxRoom(kRows);
   cv::Mat reflectance(room.depth.size(), CV_32FC3);
   // A sun patch on the wall behind the camera (z = -2.5), which the seam (x = 0) cuts in two
   // unequal parts: apart, each would be flattened towards its own median.
@@ -205,7 +171,7 @@ TEST(PlaneFlattening, JoinsAPatchAcrossTheSeam) {
 }
 
 TEST(PlaneFlattening, LeavesPixelsOffThePlanesAlone) {
-  const Room room = boxRoom(kRows);
+  const BoxRoom room = boxRoom(kRows);
   cv::Mat normal = room.normal.clone();
   cv::Mat reflectance(room.depth.size(), CV_32FC3);
   for (int v = 0; v < kRows; ++v) {
@@ -256,7 +222,7 @@ TEST(PlaneFlattening, LeavesPixelsOffThePlanesAlone) {
 // lamps leave): the sharp field stops at its border, a step in the reflectance that was not in
 // the image; the feathered one fades into it. The threads do not change a value.
 TEST(PlaneFlattening, FadesIntoAHoleInsteadOfSteppingAtIt) {
-  const Room room = boxRoom(kRows);
+  const BoxRoom room = boxRoom(kRows);
   cv::Mat normal = room.normal.clone();
   cv::Mat reflectance(room.depth.size(), CV_32FC3);
   const cv::Vec3f lamp(0.8f, -1.2f, 1.0f);
@@ -328,7 +294,7 @@ TEST(PlaneFlattening, KeepsTheProductWithTheShading) {
 }
 
 TEST(PlaneFlattening, NamesMismatchedInputs) {
-  const Room room = boxRoom(32);
+  const BoxRoom room = boxRoom(32);
   const cv::Mat reflectance(room.depth.size(), CV_32FC3, cv::Scalar::all(0.5));
   try {
     planeFlattening(reflectance, room.normal, cv::Mat(16, 32, CV_32F, cv::Scalar(1)));

@@ -1,5 +1,6 @@
 # rig_synth: the deterministic synthetic room renderer behind `rig synth` (linked by tests too).
 add_library(rig_synth
+  box_room.cpp
   bvh.cpp
   fisheye.cpp
   glossy_lights.cpp
