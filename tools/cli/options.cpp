@@ -100,12 +100,16 @@ double Options::positive(const std::string& name) const {
   return value;
 }
 
-long Options::integer(const std::string& name) const {
-  const double value = number(name);
+long parseInteger(const std::string& text, const std::string& what) {
+  const double value = parseNumber(text, what);
   if (value != std::floor(value) || std::fabs(value) > 1e15) {
-    throw UsageError("--" + name + ": '" + text(name) + "' is not a whole number");
+    throw UsageError(what + ": '" + text + "' is not a whole number");
   }
   return static_cast<long>(value);
+}
+
+long Options::integer(const std::string& name) const {
+  return parseInteger(text(name), "--" + name);
 }
 
 Eigen::Vector3d Options::vector3(const std::string& name) const {

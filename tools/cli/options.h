@@ -67,5 +67,8 @@ class Options {
 
 // Parses a finite double; throws UsageError naming `what` otherwise.
 double parseNumber(const std::string& text, const std::string& what);
+// Parses a whole number (as a finite double without a fraction); throws UsageError naming `what`
+// otherwise.
+long parseInteger(const std::string& text, const std::string& what);
 
 }  // namespace rig::cli

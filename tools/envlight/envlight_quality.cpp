@@ -22,6 +22,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/image_io.h"
 #include "pipeline/envlight/near_field_light.h"
+#include "tools/cli/options.h"
 #include "tools/eval/metrics.h"
 
 namespace {
@@ -101,8 +102,10 @@ int main(int argc, char** argv) {
       int count = 4;
       unsigned seed = 1;
       for (size_t i = 3; i + 1 < args.size(); i += 2) {
-        if (args[i] == "--count") count = std::stoi(args[i + 1]);
-        if (args[i] == "--seed") seed = static_cast<unsigned>(std::stoul(args[i + 1]));
+        if (args[i] == "--count")
+          count = static_cast<int>(rig::cli::parseInteger(args[i + 1], "--count"));
+        if (args[i] == "--seed")
+          seed = static_cast<unsigned>(rig::cli::parseInteger(args[i + 1], "--seed"));
       }
       return pick(args[2], count, seed);
     }
@@ -112,16 +115,13 @@ int main(int argc, char** argv) {
       while (first < args.size() && args[first].rfind("--", 0) == 0) {
         if (first + 1 >= args.size()) throw rig::Error(args[first] + " needs a value");
         const std::string& value = args[first + 1];
-        size_t used = 0;
         if (args[first] == "--sheet") {
-          cloud.sheetLightsPerEdge = std::stoi(value, &used);
+          cloud.sheetLightsPerEdge = static_cast<int>(rig::cli::parseInteger(value, args[first]));
         } else if (args[first] == "--sheet-ratio") {
-          cloud.sheetDepthRatio = std::stof(value, &used);
+          cloud.sheetDepthRatio = static_cast<float>(rig::cli::parseNumber(value, args[first]));
         } else {
           throw rig::Error("unknown option " + args[first]);
         }
-        if (used != value.size())
-          throw rig::Error(args[first] + ": '" + value + "' is not a number");
         first += 2;
       }
       if (first >= args.size()) throw rig::Error("score needs at least one rig synth folder");

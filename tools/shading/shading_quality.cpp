@@ -22,6 +22,7 @@
 #include "pipeline/core/point_cloud.h"
 #include "pipeline/shading/exact_shading.h"
 #include "pipeline/shading/shading_map.h"
+#include "tools/cli/options.h"
 
 namespace {
 
@@ -44,25 +45,26 @@ Args parse(int argc, char** argv) {
     if (a == "--normals")
       args.normals = next();
     else if (a == "--samples")
-      args.samples = std::stoi(next());
+      args.samples = static_cast<int>(rig::cli::parseInteger(next(), a));
     else if (a == "--exact-height")
-      args.exactHeight = std::stoi(next());
+      args.exactHeight = static_cast<int>(rig::cli::parseInteger(next(), a));
     else if (a == "--spacing")
-      args.options.probeSpacing = std::stoi(next());
+      args.options.probeSpacing = static_cast<int>(rig::cli::parseInteger(next(), a));
     else if (a == "--map-height")
-      args.options.probeMapHeight = std::stoi(next());
+      args.options.probeMapHeight = static_cast<int>(rig::cli::parseInteger(next(), a));
     else if (a == "--light-height")
-      args.options.lightHeight = std::stoi(next());
+      args.options.lightHeight = static_cast<int>(rig::cli::parseInteger(next(), a));
     else if (a == "--projection-height")
-      args.options.projectionHeight = std::stoi(next());
+      args.options.projectionHeight = static_cast<int>(rig::cli::parseInteger(next(), a));
     else if (a == "--sheet")
-      args.options.light.sheetLightsPerEdge = std::stoi(next());
+      args.options.light.sheetLightsPerEdge = static_cast<int>(rig::cli::parseInteger(next(), a));
     else if (a == "--sheet-angle")
-      args.options.light.sheetMaxRayAngleDegrees = std::stof(next());
+      args.options.light.sheetMaxRayAngleDegrees =
+          static_cast<float>(rig::cli::parseNumber(next(), a));
     else if (a == "--sheet-ratio")
-      args.options.light.sheetDepthRatio = std::stof(next());
+      args.options.light.sheetDepthRatio = static_cast<float>(rig::cli::parseNumber(next(), a));
     else if (a == "--threads")
-      args.options.threads = std::stoi(next());
+      args.options.threads = static_cast<int>(rig::cli::parseInteger(next(), a));
     else
       args.dirs.push_back(a);
   }
