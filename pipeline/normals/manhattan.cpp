@@ -42,6 +42,7 @@ double dominantYawDegrees(const cv::Mat& normals) {
     const auto* row = normals.ptr<cv::Vec3f>(v);
     for (int u = 0; u < normals.cols; ++u) {
       const cv::Vec3f& n = row[u];
+      if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2])) continue;
       const double vertical = std::abs(n[1]);
       if (vertical >= 0.5 || n[0] * n[0] + n[2] * n[2] < 1e-6) continue;
       double folded = std::fmod(4.0 * std::atan2(n[2], n[0]), 2 * kPi);

@@ -1,5 +1,5 @@
-// Plane flattening (see plane_flattening.h). Prototyped as /work-side flat2.py in session 27;
-// the steps and constants here are those that were measured (pipeline/refine/README.md).
+// Plane flattening (see plane_flattening.h). The steps and constants are those that were
+// measured (pipeline/refine/README.md, "Plane flattening").
 #include "pipeline/refine/plane_flattening.h"
 
 #include <algorithm>
@@ -28,11 +28,39 @@ constexpr int kPlanesPerAxis = 4;
 void requireMap(const cv::Mat& map, int type, const cv::Size& size, const char* what) {
   if (map.type() != type || map.size() != size) {
     throw Error(std::string("plane flattening: ") + what + " is " + std::to_string(map.cols) + "x" +
-                std::to_string(map.rows) + " with " + std::to_string(map.channels()) +
-                " channel(s), expected " + std::to_string(size.width) + "x" +
-                std::to_string(size.height) + (type == CV_32FC3 ? " 3-channel" : " 1-channel") +
-                " float");
+                std::to_string(map.rows) + " " + cv::typeToString(map.type()) + ", expected " +
+                std::to_string(size.width) + "x" + std::to_string(size.height) + " " +
+                cv::typeToString(type));
   }
+}
+
+void requireOptions(const PlaneFlatteningOptions& options) {
+  auto require = [](bool ok, const std::string& what, double value) {
+    if (!ok)
+      throw Error("plane flattening: " + what + " " + std::to_string(value) + " is out of range");
+  };
+  require(options.sigmaPixels > 0 && options.sigmaPixels <= 1000, "sigma", options.sigmaPixels);
+  require(options.edgeLog > 0, "edge", options.edgeLog);
+  require(options.minRegionShare >= 0 && options.minRegionShare < 1, "minimum region share",
+          options.minRegionShare);
+  require(options.axisCosine > 0 && options.axisCosine < 1, "axis cosine", options.axisCosine);
+  require(options.minPlaneShare >= 0 && options.minPlaneShare < 1, "minimum plane share",
+          options.minPlaneShare);
+}
+
+// Whether any finite normal is near horizontal (a wall to take the yaw from).
+bool hasWallNormals(const cv::Mat& normal) {
+  for (int v = 0; v < normal.rows; ++v) {
+    const auto* row = normal.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < normal.cols; ++u) {
+      const cv::Vec3f& n = row[u];
+      if (std::isfinite(n[0]) && std::isfinite(n[1]) && std::isfinite(n[2]) &&
+          std::abs(n[1]) < 0.5f && n[0] * n[0] + n[2] * n[2] >= 1e-6f) {
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 // Union-find over region labels, to join the regions that meet across the seam.
@@ -90,21 +118,18 @@ cv::Mat edgeStrength(const cv::Mat& logReflectance) {
   return edge;
 }
 
-struct Planes {
-  std::vector<cv::Mat> masks;  // CV_8U, one per plane
-};
-
 // The planes of one axis: its pixels grouped by offset n.X around the histogram's fullest bins.
 void addPlanesOfAxis(const cv::Vec3f& axis, const cv::Mat& normal, const cv::Mat& points,
                      const cv::Mat& valid, const PlaneFlatteningOptions& options, cv::Mat& used,
-                     Planes& planes) {
+                     std::vector<cv::Mat>& planes) {
   const int pixels = normal.rows * normal.cols;
   cv::Mat onAxis(normal.size(), CV_8U, cv::Scalar(0));
   cv::Mat offset(normal.size(), CV_32F, cv::Scalar(0));
   std::vector<float> offsets;
   for (int v = 0; v < normal.rows; ++v) {
     for (int u = 0; u < normal.cols; ++u) {
-      if (!valid.at<uchar>(v, u) || normal.at<cv::Vec3f>(v, u).dot(axis) <= options.axisCosine) {
+      // Written as !(a > b) so that a NaN normal belongs to no axis.
+      if (!valid.at<uchar>(v, u) || !(normal.at<cv::Vec3f>(v, u).dot(axis) > options.axisCosine)) {
         continue;
       }
       onAxis.at<uchar>(v, u) = 1;
@@ -114,19 +139,34 @@ void addPlanesOfAxis(const cv::Vec3f& axis, const cv::Mat& normal, const cv::Mat
   }
   const double minPixels = options.minPlaneShare * pixels;
   if (offsets.size() < minPixels) return;
-  const auto [low, high] = std::minmax_element(offsets.begin(), offsets.end());
-  const double binWidth = std::max(1e-6, static_cast<double>(*high - *low) / kOffsetBins);
-  std::vector<int> histogram(kOffsetBins, 0);
+  // The histogram spans the 1st to 99th percentile, so a few far outliers (stereo through a
+  // window) cannot widen its bins past a plane's tolerance.
+  std::vector<float> sorted = offsets;
+  std::sort(sorted.begin(), sorted.end());
+  const double low = sorted[sorted.size() / 100];
+  const double high = sorted[sorted.size() - 1 - sorted.size() / 100];
+  const double binWidth = std::max(1e-6, (high - low) / kOffsetBins);
+  std::vector<std::vector<float>> bins(kOffsetBins);
   for (float o : offsets) {
-    histogram[std::min(kOffsetBins - 1, static_cast<int>((o - *low) / binWidth))]++;
+    if (o < low || o > high) continue;
+    bins[std::min(kOffsetBins - 1, static_cast<int>((o - low) / binWidth))].push_back(o);
   }
   std::vector<int> order(kOffsetBins);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return histogram[a] > histogram[b]; });
-  for (int k = 0; k < kPlanesPerAxis; ++k) {
-    const double centre = *low + (order[k] + 0.5) * binWidth;
+                   [&](int a, int b) { return bins[a].size() > bins[b].size(); });
+  std::vector<double> centres;
+  for (int k = 0; k < kOffsetBins && static_cast<int>(centres.size()) < kPlanesPerAxis; ++k) {
+    if (bins[order[k]].empty()) break;
+    // The plane's offset is its fullest bin's median, not the bin's centre (half a bin away).
+    const double centre = medianOf(bins[order[k]]);
     const double tolerance = 0.05 * std::abs(centre) + 0.03;
+    // A bin within an earlier plane's reach is that plane again, not a sliver of its own.
+    if (std::any_of(centres.begin(), centres.end(),
+                    [&](double c) { return std::abs(c - centre) < tolerance; })) {
+      continue;
+    }
+    centres.push_back(centre);
     cv::Mat mask(normal.size(), CV_8U, cv::Scalar(0));
     int count = 0;
     for (int v = 0; v < normal.rows; ++v) {
@@ -140,7 +180,7 @@ void addPlanesOfAxis(const cv::Vec3f& axis, const cv::Mat& normal, const cv::Mat
     }
     if (count < minPixels) continue;
     used |= mask;
-    planes.masks.push_back(mask);
+    planes.push_back(mask);
   }
 }
 
@@ -154,6 +194,7 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
   requireMap(reflectanceLinear, CV_32FC3, size, "the reflectance");
   requireMap(normal, CV_32FC3, size, "the normal map");
   requireMap(depth, CV_32F, size, "the depth map");
+  requireOptions(options);
   const int rows = size.height, cols = size.width, pixels = rows * cols;
 
   cv::Mat logReflectance;
@@ -178,16 +219,14 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
   }
 
   std::vector<cv::Vec3f> axes = {cv::Vec3f(0.f, 1.f, 0.f), cv::Vec3f(0.f, -1.f, 0.f)};
-  try {
+  if (hasWallNormals(normal)) {
     const double yaw = normals::dominantYawDegrees(normal) * kPi / 180.0;
     for (int k = 0; k < 4; ++k) {
       const double a = yaw + k * kPi / 2;
       axes.emplace_back(static_cast<float>(std::cos(a)), 0.f, static_cast<float>(std::sin(a)));
     }
-  } catch (const Error&) {
-    // No near-horizontal normal: no walls to flatten.
   }
-  Planes planes;
+  std::vector<cv::Mat> planes;  // CV_8U masks, one per plane
   cv::Mat used(size, CV_8U, cv::Scalar(0));
   for (const cv::Vec3f& axis : axes)
     addPlanesOfAxis(axis, normal, points, valid, options, used, planes);
@@ -197,13 +236,13 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
   const double sigma = options.sigmaPixels * rows / 512.0;
   const double minRegionPixels = options.minRegionShare * pixels;
   // One plane per thread, each field kept apart and summed after.
-  const int planeCount = static_cast<int>(planes.masks.size());
+  const int planeCount = static_cast<int>(planes.size());
   std::vector<double> regionPixels(planeCount, 0), planePixels(planeCount, 0);
   std::vector<char> flattened(planeCount, 0);
   std::vector<cv::Mat> contributions(planeCount);
   std::vector<cv::Range> bands(planeCount);
   parallelFor(planeCount, threads, 1, [&](int index) {
-    const cv::Mat& plane = planes.masks[index];
+    const cv::Mat& plane = planes[index];
     cv::Mat inner = plane & (edge < options.edgeLog);
     cv::Mat labels;
     const int count = cv::connectedComponents(inner, labels, 4, CV_32S);
@@ -280,8 +319,19 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
   // Summed in plane order, so the result does not depend on the threads.
   for (int index = 0; index < planeCount; ++index) {
     if (!flattened[index]) continue;
-    cv::Mat rows = result.logField.rowRange(bands[index]);
-    rows += contributions[index];
+    cv::Mat bandOfField = result.logField.rowRange(bands[index]);
+    bandOfField += contributions[index];
+  }
+  // Where dividing would lift a channel above 1, the field is limited to what the brightest
+  // channel allows, so the reflectance needs no clip (no hue shift) and reflectance x shading
+  // stays exactly what the refinement explained.
+  for (int v = 0; v < rows; ++v) {
+    float* field = result.logField.ptr<float>(v);
+    const auto* r = reflectanceLinear.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < cols; ++u) {
+      const float brightest = std::max({r[u][0], r[u][1], r[u][2], kLogFloor});
+      field[u] = std::max(field[u], std::log(std::min(brightest, 1.f)));
+    }
   }
   for (int index = 0; index < planeCount; ++index) result.planes += flattened[index];
   result.planeShare = std::accumulate(planePixels.begin(), planePixels.end(), 0.0) / pixels;
@@ -289,14 +339,26 @@ PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat&
   return result;
 }
 
-cv::Mat flattenReflectance(const cv::Mat& reflectanceLinear, const cv::Mat& logField) {
-  if (reflectanceLinear.empty()) return {};
-  requireMap(logField, CV_32F, reflectanceLinear.size(), "the field");
+namespace {
+
+// image x exp(sign x logField) per channel.
+cv::Mat timesExpOfField(const cv::Mat& image, const cv::Mat& logField, float sign,
+                        const char* what) {
+  requireMap(image, CV_32FC3, image.size(), what);
+  requireMap(logField, CV_32F, image.size(), "the field");
   cv::Mat factor;
-  cv::exp(-logField, factor);
+  cv::exp(sign * logField, factor);
   cv::Mat factor3;
   cv::merge(std::vector<cv::Mat>{factor, factor, factor}, factor3);
-  cv::Mat out = reflectanceLinear.mul(factor3);
+  return image.mul(factor3);
+}
+
+}  // namespace
+
+cv::Mat flattenReflectance(const cv::Mat& reflectanceLinear, const cv::Mat& logField) {
+  if (reflectanceLinear.empty()) return {};
+  cv::Mat out = timesExpOfField(reflectanceLinear, logField, -1.f, "the reflectance");
+  // A field from planeFlattening never lifts a channel above 1; another one may.
   cv::min(out, cv::Scalar::all(1.0), out);
   cv::max(out, cv::Scalar::all(0.0), out);
   return out;
@@ -304,12 +366,7 @@ cv::Mat flattenReflectance(const cv::Mat& reflectanceLinear, const cv::Mat& logF
 
 cv::Mat unflattenShading(const cv::Mat& shading, const cv::Mat& logField) {
   if (shading.empty()) return {};
-  requireMap(logField, CV_32F, shading.size(), "the field");
-  cv::Mat factor;
-  cv::exp(logField, factor);
-  cv::Mat factor3;
-  cv::merge(std::vector<cv::Mat>{factor, factor, factor}, factor3);
-  return shading.mul(factor3);
+  return timesExpOfField(shading, logField, 1.f, "the shading");
 }
 
 }  // namespace rig::refine

@@ -37,7 +37,10 @@ struct PlaneFlatteningOptions {
 };
 
 struct PlaneFlattening {
-  cv::Mat logField;        // CV_32F: log of the factor divided out (0 off the planes)
+  // CV_32F: log of the factor divided out; 0 beyond the blur's reach of every plane (with
+  // feathering the planes' fields fade out over 4 sigma around them), and never so low that a
+  // channel would pass 1.
+  cv::Mat logField;
   int planes = 0;          // planes flattened
   double planeShare = 0;   // share of pixels on them
   double regionShare = 0;  // share of pixels in regions that set the field
@@ -45,18 +48,21 @@ struct PlaneFlattening {
 
 // The room's axes: vertical (the camera's y, the rig stands upright) and the four horizontal
 // directions of the dominant wall yaw (normals::dominantYawDegrees); a plane is an axis's
-// pixels whose point X = depth x direction has n.X within 5 % + 3 cm of one of the most common
-// offsets (up to four per axis). Regions are 4-connected, joined across the seam; the blur wraps
-// the seam. reflectanceLinear: CV_32FC3 in [0, 1]; normal: CV_32FC3 unit normals facing the
-// camera (zero = unknown); depth: CV_32F radial metres (0 = invalid); all the same size, W = 2H.
-// Throws rig::Error naming what is wrong for other sizes or types. Without any wall normal the
-// horizontal axes are skipped. The result does not depend on the thread count.
+// pixels whose point X = depth x direction has n.X within 5 % + 3 cm of one of its offsets:
+// the medians of the fullest bins of a histogram of n.X over its 1st-99th percentiles (up to
+// four per axis, each away from the earlier ones). Regions are 4-connected, joined across the
+// seam; the blur wraps the seam. reflectanceLinear: CV_32FC3 in [0, 1]; normal: CV_32FC3 unit
+// normals facing the camera (zero or NaN = unknown); depth: CV_32F radial metres (0 or NaN =
+// invalid); all the same size, W = 2H. Throws rig::Error naming what is wrong for other sizes or
+// types or options out of range. Without any wall normal the horizontal axes are skipped. The
+// result does not depend on the thread count.
 PlaneFlattening planeFlattening(const cv::Mat& reflectanceLinear, const cv::Mat& normal,
                                 const cv::Mat& depth, const PlaneFlatteningOptions& options = {},
                                 int threads = 2);
 
-// reflectance / exp(logField), clipped to [0, 1], and shading x exp(logField) (either may be
-// empty, then the result is too).
+// reflectance / exp(logField), clipped to [0, 1] (a no-op for planeFlattening's field), and
+// shading x exp(logField): their product is unchanged. Either may be empty, then the result is
+// too; otherwise CV_32FC3 of the field's size, else rig::Error.
 cv::Mat flattenReflectance(const cv::Mat& reflectanceLinear, const cv::Mat& logField);
 cv::Mat unflattenShading(const cv::Mat& shading, const cv::Mat& logField);
 

@@ -235,7 +235,7 @@ TEST_F(ProcessCli, PlaneFlatteningMovesSlowVariationIntoTheShading) {
     for (int u = 0; u < reflectance["on"].cols; ++u) {
       const float on = reflectance["on"].at<cv::Vec3f>(v, u)[1];
       const float off = reflectance["off"].at<cv::Vec3f>(v, u)[1];
-      if (on >= 0.999f || off <= 1e-4f) continue;
+      if (off <= 1e-4f) continue;
       ++unclipped;
       if (std::abs(on / off - 1) > 0.01f) ++moved;
       const double productOn = on * shading["on"].at<cv::Vec3f>(v, u)[1];
@@ -244,7 +244,7 @@ TEST_F(ProcessCli, PlaneFlatteningMovesSlowVariationIntoTheShading) {
     }
   }
   EXPECT_GT(moved, unclipped / 10) << "the flattening changed too little";
-  EXPECT_GT(kept, unclipped * 99 / 100) << "reflectance x shading was not kept";
+  EXPECT_GT(kept, unclipped * 999 / 1000) << "reflectance x shading was not kept";
   const auto bad = runRig("process " + pairArgs() + " --plane-flattening maybe --quiet --out " +
                           (root_ / "flatten_bad").string());
   EXPECT_TRUE(rig::testing::isOneLineRefusal(bad, 2, "--plane-flattening"));
@@ -253,6 +253,19 @@ TEST_F(ProcessCli, PlaneFlatteningMovesSlowVariationIntoTheShading) {
                                (root_ / "flatten_bad").string());
   EXPECT_TRUE(rig::testing::isOneLineRefusal(badSigma, 2, "--flatten-sigma"));
   EXPECT_FALSE(fs::exists(root_ / "flatten_bad"));
+  const auto badEdge = runRig("process " + pairArgs() + " --flatten-edge -1 --quiet --out " +
+                              (root_ / "flatten_bad").string());
+  EXPECT_TRUE(rig::testing::isOneLineRefusal(badEdge, 2, "--flatten-edge: '-1'"));
+  EXPECT_FALSE(fs::exists(root_ / "flatten_bad"));
+  // Other settings reach the manifest.
+  const fs::path other = root_ / "flatten_other";
+  const auto run = runRig("process " + pairArgs() + " --flatten-sigma 12 --flatten-edge 0.2" +
+                          " --quiet --out " + other.string());
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(other / "manifest.json"));
+  EXPECT_EQ(manifest["parameters"]["plane_flattening"]["sigma_px_at_512"].get<double>(), 12.0);
+  EXPECT_EQ(manifest["parameters"]["plane_flattening"]["edge_log"].get<double>(), 0.2);
+  EXPECT_TRUE(manifest["parameters"]["plane_flattening"]["feather"].get<bool>());
 }
 
 // With the net run reduced (here 128 rows of a 256-row room), the image's detail goes back into

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -269,6 +270,77 @@ TEST(PlaneFlattening, FadesIntoAHoleInsteadOfSteppingAtIt) {
   EXPECT_EQ(cv::norm(three.logField, soft.logField, cv::NORM_INF), 0.0);
 }
 
+// Far outliers on a plane (stereo seen through a window: 20 floor pixels at 40x their depth)
+// must not widen the offset histogram past the planes' tolerance; NaN normals and depths are
+// unknown pixels, not a crash.
+TEST(PlaneFlattening, FindsEveryPlaneDespiteOutliersAndNaNs) {
+  const BoxRoom room = boxRoom(kRows);
+  cv::Mat depth = room.depth.clone(), normal = room.normal.clone();
+  int planted = 0;
+  for (int v = kRows - 1; v >= 0 && planted < 20; --v) {
+    for (int u = 0; u < 2 * kRows && planted < 20; u += 13) {
+      if (room.surface.at<uchar>(v, u) != synth::kBoxFloor) continue;
+      depth.at<float>(v, u) *= 40;
+      ++planted;
+    }
+  }
+  const cv::Mat reflectance(depth.size(), CV_32FC3, cv::Scalar::all(0.5));
+  const PlaneFlattening clean = planeFlattening(reflectance, room.normal, room.depth);
+  const PlaneFlattening outliers = planeFlattening(reflectance, normal, depth);
+  EXPECT_EQ(clean.planes, 6);
+  EXPECT_EQ(outliers.planes, 6);
+  EXPECT_GT(outliers.planeShare, 0.99);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int u = 0; u < 2 * kRows; u += 7) {
+    normal.at<cv::Vec3f>(kRows / 2, u) = cv::Vec3f(nan, nan, nan);
+    depth.at<float>(kRows / 3, u) = nan;
+  }
+  const PlaneFlattening unknown = planeFlattening(reflectance, normal, depth);
+  EXPECT_EQ(unknown.planes, 6);
+  EXPECT_TRUE(cv::checkRange(unknown.logField));
+}
+
+// Bright paint beside a soft shadow on the same wall: the shadow's field spills a little onto
+// the lit paint, and dividing it out there would pass 1. The field stops where the brightest
+// channel reaches 1, so nothing is clipped (no hue shift) and reflectance x shading is the same
+// at every pixel.
+TEST(PlaneFlattening, NeverLiftsAChannelPastOneSoTheProductHolds) {
+  const BoxRoom room = boxRoom(kRows);
+  cv::Mat reflectance(room.depth.size(), CV_32FC3);
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      const double shadow =
+          room.surface.at<uchar>(v, u) == kWallPosZ
+              ? bump(room.points.at<cv::Vec3f>(v, u), cv::Vec3f(0.f, 0.f, 2.5f), 0.3, -0.7)
+              : 0.0;
+      const float scale = static_cast<float>(std::exp(shadow));
+      reflectance.at<cv::Vec3f>(v, u) = cv::Vec3f(0.995f, 0.5f, 0.3f) * scale;
+    }
+  }
+  const PlaneFlattening flat = planeFlattening(reflectance, room.normal, room.depth);
+  const cv::Mat out = flattenReflectance(reflectance, flat.logField);
+  const cv::Mat shading(room.depth.size(), CV_32FC3, cv::Scalar(1.5, 1.2, 0.8));
+  const cv::Mat shadingOut = unflattenShading(shading, flat.logField);
+  double worst = 0, brightest = 0;
+  int limited = 0;
+  for (int v = 0; v < kRows; ++v) {
+    for (int u = 0; u < 2 * kRows; ++u) {
+      const cv::Vec3f r = reflectance.at<cv::Vec3f>(v, u);
+      const float f = flat.logField.at<float>(v, u);
+      if (std::abs(f - std::log(r[0])) < 1e-6f) ++limited;
+      for (int c = 0; c < 3; ++c) {
+        brightest = std::max(brightest, static_cast<double>(r[c] * std::exp(-f)));
+        const double before = r[c] * shading.at<cv::Vec3f>(v, u)[c];
+        const double after = out.at<cv::Vec3f>(v, u)[c] * shadingOut.at<cv::Vec3f>(v, u)[c];
+        worst = std::max(worst, std::abs(after - before) / before);
+      }
+    }
+  }
+  EXPECT_GT(limited, 0) << "the shadow's field should reach the bright paint";
+  EXPECT_LE(brightest, 1.0 + 1e-5);
+  EXPECT_LT(worst, 1e-5);
+}
+
 TEST(PlaneFlattening, KeepsTheProductWithTheShading) {
   cv::Mat reflectance(2, 4, CV_32FC3, cv::Scalar::all(0.3));
   reflectance.at<cv::Vec3f>(0, 0) = cv::Vec3f::all(0.9f);
@@ -304,10 +376,31 @@ TEST(PlaneFlattening, NamesMismatchedInputs) {
               std::string::npos)
         << e.what();
   }
+  cv::Mat wide;
+  room.normal.convertTo(wide, CV_64FC3);
+  try {
+    planeFlattening(reflectance, wide, room.depth);
+    FAIL() << "a double normal map was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("the normal map is 64x32 CV_64FC3, expected 64x32 CV_32FC3"),
+        std::string::npos)
+        << e.what();
+  }
+  PlaneFlatteningOptions noBlur;
+  noBlur.sigmaPixels = 0;
+  try {
+    planeFlattening(reflectance, room.normal, room.depth, noBlur);
+    FAIL() << "sigma 0 was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("plane flattening: sigma 0"), std::string::npos)
+        << e.what();
+  }
   cv::Mat grey;
   cv::extractChannel(reflectance, grey, 0);
   EXPECT_THROW(planeFlattening(grey, room.normal, room.depth), Error);
   EXPECT_THROW(flattenReflectance(reflectance, cv::Mat(3, 3, CV_32F)), Error);
+  EXPECT_THROW(unflattenShading(grey, cv::Mat(grey.size(), CV_32F, cv::Scalar(0))), Error);
 }
 
 }  // namespace

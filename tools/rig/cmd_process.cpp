@@ -249,12 +249,14 @@ int runProcess(int argc, char** argv) {
   settings.planeFlattening = flattening == "on";
   const double flattenSigma = options.number("flatten-sigma");
   if (!(flattenSigma >= 1.0 && flattenSigma <= 200.0)) {
-    throw rig::cli::UsageError("--flatten-sigma must be 1..200 pixels");
+    throw rig::cli::UsageError("--flatten-sigma: '" + options.text("flatten-sigma") +
+                               "' is not 1..200 pixels");
   }
   settings.flattening.sigmaPixels = flattenSigma;
   const double flattenEdge = options.number("flatten-edge");
   if (!(flattenEdge > 0.0 && flattenEdge <= 5.0)) {
-    throw rig::cli::UsageError("--flatten-edge must be above 0 and at most 5");
+    throw rig::cli::UsageError("--flatten-edge: '" + options.text("flatten-edge") +
+                               "' is not above 0 and at most 5");
   }
   settings.flattening.edgeLog = flattenEdge;
   const double netDetail = options.number("net-detail");
