@@ -54,6 +54,15 @@ cv::Mat readRgb8(const std::string& path) {
   return image;
 }
 
+// An on|off option as a bool; another word is a one-line usage error naming it.
+bool onOff(const rig::cli::Options& options, const std::string& name) {
+  const std::string value = options.text(name);
+  if (value != "on" && value != "off") {
+    throw rig::cli::UsageError("--" + name + ": '" + value + "' is neither on nor off");
+  }
+  return value == "on";
+}
+
 int runProcess(int argc, char** argv) {
   // The help's defaults are the pipeline's own, so the two cannot drift apart.
   const rig::refine::RefineOptions refineDefaults = rig::process::pipelineRefineOptions();
@@ -181,11 +190,7 @@ int runProcess(int argc, char** argv) {
   if (options.has("radius")) settings.sphereRadius = options.positive("radius");
   if (options.has("probes")) settings.probes = parseProbes(options.text("probes"));
   if (options.has("map-size")) settings.mapHeight = options.equirectSize("map-size").height;
-  const std::string manhattan = options.text("manhattan");
-  if (manhattan != "on" && manhattan != "off") {
-    throw rig::cli::UsageError("--manhattan: '" + manhattan + "' is neither on nor off");
-  }
-  settings.manhattanNormals = manhattan == "on";
+  settings.manhattanNormals = onOff(options, "manhattan");
   const std::string coarse = options.text("coarse");
   using Coarse = rig::process::ProcessOptions::CoarseReflectance;
   if (coarse == "net") {
@@ -226,11 +231,7 @@ int runProcess(int argc, char** argv) {
     throw rig::cli::UsageError("--net-base: '" + netBase +
                                "' is not depth, manhattan-depth or manhattan-net");
   }
-  const std::string netMirror = options.text("net-mirror");
-  if (netMirror != "on" && netMirror != "off") {
-    throw rig::cli::UsageError("--net-mirror: '" + netMirror + "' is neither on nor off");
-  }
-  settings.netMirror = netMirror == "on";
+  settings.netMirror = onOff(options, "net-mirror");
   const std::string gloss = options.text("gloss-correction");
   using GlossMode = rig::process::ProcessOptions::GlossMode;
   if (gloss == "auto") {
@@ -242,11 +243,7 @@ int runProcess(int argc, char** argv) {
   } else {
     throw rig::cli::UsageError("--gloss-correction: '" + gloss + "' is not auto, on or off");
   }
-  const std::string flattening = options.text("plane-flattening");
-  if (flattening != "on" && flattening != "off") {
-    throw rig::cli::UsageError("--plane-flattening: '" + flattening + "' is neither on nor off");
-  }
-  settings.planeFlattening = flattening == "on";
+  settings.planeFlattening = onOff(options, "plane-flattening");
   const double flattenSigma = options.number("flatten-sigma");
   if (!(flattenSigma >= 1.0 && flattenSigma <= 200.0)) {
     throw rig::cli::UsageError("--flatten-sigma: '" + options.text("flatten-sigma") +
